@@ -35,7 +35,7 @@ called after every converged step (``sample``; it acts only at sample times) and
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -75,6 +75,8 @@ class ShapeFeedbackDesign:
     sample_period : T (s).
     scale_max : (n_g,) sigma_max (-).
     basis, reference_kind : str.
+    scale_limit_kinds : tuple of str, per group: 'speed' (the speed limit sets sigma_max) or the name
+        of the extra limit that is lower (e.g. 'stability', `with_scale_limit`).
     """
 
     sensors: object
@@ -89,11 +91,24 @@ class ShapeFeedbackDesign:
     scale_max: np.ndarray = field(default=None, repr=False)
     basis: str = "design"
     reference_kind: str = "design"
+    scale_limit_kinds: tuple = ()
 
     def __post_init__(self) -> None:
         for name in ("design_speeds", "response", "estimator", "reference", "reference_coefficients", "scale_max"):
             object.__setattr__(self, name, _ro(getattr(self, name)))
         object.__setattr__(self, "groups", _ro(self.groups, dtype=int))
+        if not self.scale_limit_kinds:
+            object.__setattr__(self, "scale_limit_kinds", ("speed",) * self.n_groups)
+
+    def with_scale_limit(self, limit, kind: str) -> "ShapeFeedbackDesign":
+        """The same design with sigma_max lowered to ``limit`` (one number or (n_g,)) (-) where it is
+        lower than the speed limit's, recorded as ``kind`` in scale_limit_kinds."""
+        limit = np.broadcast_to(np.asarray(limit, dtype=float), self.scale_max.shape)
+        if np.any(np.isnan(limit)) or np.any(limit <= 0):
+            raise ValueError(f"limit = {limit.tolist()!r} is invalid: valid range is > 0 (-)")
+        lower = limit < self.scale_max
+        kinds = tuple(kind if low else old for low, old in zip(lower, self.scale_limit_kinds))
+        return replace(self, scale_max=np.where(lower, limit, self.scale_max), scale_limit_kinds=kinds)
 
     @property
     def n_groups(self) -> int:
@@ -231,6 +246,7 @@ class ShapeFeedbackLoop:
         self.schedule = SpeedSchedule(self._speeds(0.0), design.sample_period, capacity, sampler=self.sample)
         self._rng = design.sensors.generator()
         self._log = {name: [] for name in ("times", "readings", "coefficients", "errors", "scales", "saturated")}
+        self.stability = None  # the run's record of a stability cap in design.scale_max (sim.run.feedback_stability)
 
     def _speeds(self, t: float) -> np.ndarray:
         return np.asarray(self.base_command.speed(t), dtype=float) * self._scale[self.design.groups]

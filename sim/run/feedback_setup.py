@@ -44,7 +44,7 @@ def scenario_sensors(scenario, model, body):
                          bias_w=c.bias_w, bias_slope=c.bias_slope, seed=c.seed)
 
 
-def shape_feedback_wheels(scenario, model, body, wheels):
+def shape_feedback_wheels(scenario, model, body, wheels, stability_plate=None):
     """``wheels`` (model 'motor') commanded by a new shape-feedback loop, and the loop.
 
     Parameters
@@ -57,6 +57,10 @@ def shape_feedback_wheels(scenario, model, body, wheels):
         The simulated body (modes and modal stiffness of the plant).
     wheels : sim.dynamics.wheels.WheelSet
         Model 'motor', its command a SpeedRamp to the design momenta (sim.dynamics.motor_setup).
+    stability_plate : models.vonkarman.VonKarmanPlate, optional
+        The design model's von Karman plate (plate.model = 'von-karman'): the loop's scale is then
+        also capped at lambda_cr / control.stability_margin (sim.run.feedback_stability); the limit
+        is the loop's ``stability`` attribute (None without it).
 
     Returns
     -------
@@ -69,7 +73,15 @@ def shape_feedback_wheels(scenario, model, body, wheels):
                                    basis=c.basis, reference=c.reference, curvature=scenario.gyricity.curvature,
                                    gain=c.gain, sample_period=c.sample_period, speed_limit=law.motor.speed_limit,
                                    rcond=c.rcond)
+    stability = None
+    if stability_plate is not None:
+        from gyroshape.sim.run.feedback_stability import feedback_stability_limit
+
+        stability = feedback_stability_limit(stability_plate, wheels, scenario.spin.omega_final, c.stability_margin,
+                                             float(np.max(design.scale_max)))
+        design = design.with_scale_limit(stability.scale_limit, "stability")
     loop = ShapeFeedbackLoop(design, law.command, scenario.solver.t_end)
+    loop.stability = stability
     return replace(wheels, motors=replace(law, command=loop.schedule)), loop
 
 
@@ -90,12 +102,18 @@ def feedback_report(loop) -> dict:
            "coefficient_error_final": rec.errors[-1].tolist() if rec.times.size else None,
            "saturated": rec.any_saturated, "saturated_final": rec.saturated_at_end,
            "times": rec.times.tolist(), "scales": rec.scales.tolist(), "coefficient_errors": rec.errors.tolist(),
-           "saturated_samples": rec.saturated.astype(int).tolist()}
+           "saturated_samples": rec.saturated.astype(int).tolist(),
+           "scale_limit_kinds": list(d.scale_limit_kinds)}
+    stability = getattr(loop, "stability", None)
+    if stability is not None:  # von Karman plate: the stability cap (sim.run.feedback_stability)
+        out.update(stability.as_dict())
     if rec.any_saturated:
         first = float(rec.times[np.argmax(np.any(rec.saturated, axis=1))])
+        kinds = " / ".join(dict.fromkeys(d.scale_limit_kinds))
         warnings.warn(f"shape feedback saturated: the momentum scale hit its limit {rec.scale_max.tolist()} "
-                      f"(speed limit) from t = {first:.4g} s"
+                      f"({kinds} limit) from t = {first:.4g} s"
                       f"{' to the end' if rec.saturated_at_end else ''}; final shape-coefficient error "
-                      f"{np.abs(rec.errors[-1]).max():.3g} (the target is not reachable within the wheel limits)",
+                      f"{np.abs(rec.errors[-1]).max():.3g} (the target is not reachable within the "
+                      f"{'wheel and stability' if 'stability' in d.scale_limit_kinds else 'wheel'} limits)",
                       RuntimeWarning, stacklevel=2)
     return out

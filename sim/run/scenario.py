@@ -21,7 +21,8 @@ Schema (SI units; defaults in brackets)::
                 model ['fem' | 'axisymmetric'], measure ['radial' | 'area'],
                 load_form ['consistent' | 'paper'] (f_e form applied in the run), n_knots [-]
     [wheels]    layout [-] ("RINGSxWHEELS", e.g. "8x16"; absent: continuous gyricity),
-                model ['gyrostat' | 'rotor' | 'rotor-body'], wheel_mass [- kg], rotor_fraction [-],
+                model ['gyrostat' | 'rotor' | 'rotor-body'; plate.model 'von-karman': 'gyrostat' | 'rotor'
+                | 'motor', no faults], wheel_mass [- kg], rotor_fraction [-],
                 capacity [- N m s], momentum_factors [-] (one factor, or one per wheel, on the
                 wheels' stored momenta; 0 = a failed wheel; the wheels are sized on the nominal momenta)
                 model 'motor' (rotors with a spin coordinate and a motor, sim.dynamics.motor_wheels):
@@ -44,7 +45,9 @@ Schema (SI units; defaults in brackets)::
                 basis ['design' | 'rings'], reference ['design' | 'target'], gain [0.5 1/s],
                 sample_period [0.1 s] (a multiple of solver.step), sensor_radii [- m] (default: rim and
                 mid radius), sensor_angles [4], noise_w [0 m], noise_slope [0 rad], bias_w [0 m],
-                bias_slope [0 rad], seed [0], rcond [1e-6]
+                bias_slope [0 rad], seed [0], rcond [1e-6], stability_margin [1.2] (plate.model
+                'von-karman': the loop's scale <= lambda_cr / stability_margin, sim.run.feedback_stability;
+                basis 'design' only)
     plate.design_youngs_modulus [- Pa]: E of the design model (gyricity optimum, wheel momenta, shape
                 controller); the simulated plant has plate.youngs_modulus (a plant error)
 
@@ -577,6 +580,10 @@ class ControlSection(_Section):
     seed: int = _key(0, "int", "-", "seed of the sensor noise", **_NONNEGATIVE)
     rcond: float = _key(1e-6, "float", "-", "relative singular-value cut of the shape estimator",
                         check=lambda v: 0.0 < v < 1.0, valid="(0, 1)")
+    stability_margin: float = _key(1.2, "float", "-", "plate.model = 'von-karman': the loop's momentum scale "
+                                   "stays at or below lambda_cr / stability_margin (lambda_cr: critical load factor "
+                                   "of the design layout's load, sim.run.feedback_stability)",
+                                   check=lambda v: v >= 1.0, valid=">= 1")
 
 
 _SECTIONS: dict[str, type[_Section]] = {cls.SECTION: cls for cls in (
@@ -642,6 +649,10 @@ class Scenario:
         if c.sensor_radii is not None and any(not p.hole_radius <= r <= p.outer_radius for r in radii):
             raise ValueError(f"control.sensor_radii = {c.sensor_radii!r} is invalid: valid range is "
                              f"{p.hole_radius} .. {p.outer_radius} (m, plate.hole_radius .. plate.outer_radius)")
+        if self.plate.model == "von-karman" and c.basis != "design":  # one scale: one stability limit
+            raise ValueError(f"control.basis = {c.basis!r} is invalid with plate.model = 'von-karman': the "
+                             "stability limit of the loop (sim.run.feedback_stability) is on one common scale "
+                             "(valid: 'design')")
         if c.gain * c.sample_period > 0.5:   # sim.dynamics.shape_feedback.MAX_GAIN_STEP
             raise ValueError(f"control.gain = {c.gain!r} is invalid with control.sample_period = "
                              f"{c.sample_period!r}: valid range is gain * sample_period <= 0.5")

@@ -35,6 +35,7 @@ from gyroshape.sim.mbs.spacecraft import build_exudyn
 
 GYRICITY_SAMPLES = 201
 NONLINEAR_WARNING = 0.05  # relative linear-vs-von Karman rim difference that triggers the warning
+VON_KARMAN_WHEEL_MODELS = ("gyrostat", "rotor", "motor")  # wheel models the von Karman body runs with
 
 
 class SimulationFailed(RuntimeError):
@@ -66,9 +67,12 @@ def check_runnable(scenario: Scenario, mesh=None) -> None:
         if g.method == "none":
             raise ValueError("plate.model = 'von-karman' is invalid with gyricity.method = 'none': the nonlinear "
                              "body's basis is built along the gyric load path (valid: 'consistent', 'paper')")
-        if scenario.wheels.layout is not None:
-            raise ValueError("plate.model = 'von-karman' is invalid with wheels.layout set: the von Karman body "
-                             "runs with continuous gyricity only (valid: wheels.layout unset)")
+        if scenario.wheels.layout is not None and scenario.wheels.model not in VON_KARMAN_WHEEL_MODELS:
+            raise ValueError(f"wheels.model = {scenario.wheels.model!r} is invalid with plate.model = 'von-karman' "
+                             f"(valid: {', '.join(VON_KARMAN_WHEEL_MODELS)})")
+        if scenario.wheels.faults:
+            raise ValueError("wheels.faults is invalid with plate.model = 'von-karman': the von Karman basis has no "
+                             "static-correction vector per failed wheel (valid: no faults on this body)")
         if isinstance(scenario.modes.damping_ratio, tuple):
             raise ValueError(f"modes.damping_ratio = {list(scenario.modes.damping_ratio)!r} is invalid with "
                              "plate.model = 'von-karman': give one number (the basis size depends on the "
@@ -257,7 +261,12 @@ def prepare_spinup(scenario: Scenario, *, memo=no_memo) -> PreparedRun:
         if choice.field.circumferential is not None:
             perfect = frame_coupling(model, replace(choice.field, circumferential=None),
                                      scenario.gyricity.load_form)[:, 2]
-        nonlinear = nonlinear_body_basis(model, VonKarmanPlate.from_model(model), f_full[:, 2],
+        gyric_load = f_full[:, 2]
+        if wheels is not None:  # the basis along the wheels' own couples (sim.run.nonlinear_wheels)
+            from gyroshape.sim.run.nonlinear_wheels import wheel_gyric_load
+
+            gyric_load = wheel_gyric_load(wheels)
+        nonlinear = nonlinear_body_basis(model, VonKarmanPlate.from_model(model), gyric_load,
                                          float(law.rate(scenario.solver.t_end)), modes=modes, solver=solver,
                                          load_levels=_levels(scenario.modes.nonlinear_levels),
                                          buckling_modes=scenario.modes.buckling_modes, stability_load=perfect)
@@ -277,7 +286,12 @@ def prepare_spinup(scenario: Scenario, *, memo=no_memo) -> PreparedRun:
     if scenario.control.feedback:  # the motor command written by the shape controller (sim.run.feedback_setup)
         from gyroshape.sim.run.feedback_setup import shape_feedback_wheels
 
-        wheels, feedback = shape_feedback_wheels(scenario, model, body, wheels)
+        stability_plate = None  # von Karman plate: the loop is also capped by the design's stability limit
+        if nonlinear is not None:
+            from gyroshape.models.vonkarman import VonKarmanPlate
+
+            stability_plate = nonlinear.plate if design is model else VonKarmanPlate.from_model(design)
+        wheels, feedback = shape_feedback_wheels(scenario, model, body, wheels, stability_plate)
 
     hub = scenario.hub_params()
     s = scenario.spin
@@ -293,12 +307,12 @@ def prepare_spinup(scenario: Scenario, *, memo=no_memo) -> PreparedRun:
         # the same equilibrium with the wheels' operator and their housing masses in c
         eta0, eta_dot0 = quasi_static_initial_state(
             wheels.augment_body_data(body), wheels.modal_gyricity(body.mode_shapes).frame_coupling[:, 2], law,
-            s.control)
+            s.control, elastic)
     elif s.initial_state == "quasi-static" and wheels.model == "motor":  # at the commanded momenta of t = 0
         h0 = wheels.properties.rotor_axial_inertia * wheels.motors.initial_speeds()
         eta0, eta_dot0 = quasi_static_initial_state(
             wheels.augment_body_data(body), wheels.modal_gyricity(body.mode_shapes, h0).frame_coupling[:, 2], law,
-            s.control)
+            s.control, elastic)
     options = SpacecraftOptions(gyricity=gyricity, hub=hub, spin=law, control=s.control,
                                 implementation=scenario.solver.implementation, tracking=tracking,
                                 # the spin-up is axisymmetric: -omega x (F^T eta) vanishes identically
@@ -413,8 +427,14 @@ def run_spinup(scenario: Scenario, *, memo=no_memo, progress=None) -> SpinupResu
     if wheels is not None:  # the wheels' own load on the retained modes
         # motor wheels: at the momenta they hold at the end (J_a psi_dot(t_end); a failed wheel's decayed)
         h_end = telemetry["fields"]["wheel_momentum"][-1] if telemetry else None
-        f_wheels = wheels.modal_gyricity(body.mode_shapes, h_end).frame_coupling[:, 2]
-        static_w = basis_w @ np.linalg.solve(body.modal_stiffness, raw.omega_B[-1, 2] * f_wheels)
+        if von_karman_body:  # the full 2-D von Karman FEM under the wheels' couples (sim.run.nonlinear_wheels)
+            from gyroshape.sim.run.nonlinear_wheels import von_karman_wheel_static
+
+            static_w = nodal_w(model, von_karman_wheel_static(prep.nonlinear_basis.plate, wheels,
+                                                              float(raw.omega_B[-1, 2]), h_end).q)
+        else:
+            f_wheels = wheels.modal_gyricity(body.mode_shapes, h_end).frame_coupling[:, 2]
+            static_w = basis_w @ np.linalg.solve(body.modal_stiffness, raw.omega_B[-1, 2] * f_wheels)
         if scenario.wheels.faults:  # unbalanced: the free spacecraft's steady coning shape, full FEM
             from gyroshape.sim.run.wheel_static import steady_spin_displacement
 
@@ -442,6 +462,7 @@ def run_spinup(scenario: Scenario, *, memo=no_memo, progress=None) -> SpinupResu
              "quasi_static_shape_error": float(np.max(np.abs(w_nodes[-1] - static_w)) / max(np.max(np.abs(static_w)), 1e-300))
              if choice.field is not None else None,
              "static_reference": ("full FEM, free spacecraft in steady spin" if scenario.wheels.faults else
+                                  "full FEM, von Karman, wheel couples" if von_karman_body else
                                   "wheel operator, retained modes") if wheels is not None else
              ("full FEM, von Karman" if von_karman_body else "full FEM"),
              "plate_model": scenario.plate.model,
