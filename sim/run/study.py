@@ -56,7 +56,9 @@ from gyroshape.sim.run.scenario import (Scenario, default_scenario, load_scenari
                                         scenario_from_dict, with_overrides)
 
 __all__ = ["Study", "StudyCase", "RunOptions", "MonteCarlo", "Dispersion", "load_study", "study_from_dict",
-           "RUN_KINDS", "case_seed"]
+           "RUN_KINDS", "case_seed", "case_identity", "row_mismatch", "CASE_ID_VERSION"]
+
+CASE_ID_VERSION = 2  # 1: hash of the whole resolved scenario; 2: of the values that differ from the defaults
 
 RUN_KINDS = ("spinup", "static", "design")
 STATIC_PLATE_MODELS = ("von-karman", "linear")
@@ -116,8 +118,14 @@ class StudyCase:
 
     ``parameters`` (JSON-safe, not to be modified) holds the grid values and the drawn values by
     dotted key, plus ``failed_wheels`` (indices) and ``momentum_factors_std`` when drawn.
-    ``case_id`` is the index plus a hash of everything the case depends on (scenario, run options,
-    seed), so a changed study never reuses an old row on --resume.
+    ``case_id`` is the index plus a hash (version `CASE_ID_VERSION`) of the seed and of the scenario
+    values and run options that differ from their defaults (`Scenario()`, `RunOptions()`; the
+    free-text title is left out): a key added to the scenario schema later, at its default, leaves
+    the ids of existing tables unchanged, any real change of a value changes them. ``at_default``
+    (JSON-safe, written into each row as ``defaults``) holds the values the case takes at their
+    defaults, so that a row written before a default changed is not taken for the case
+    (`row_mismatch`): a changed study or changed defaults never reuse an old row on --resume, and
+    `sim.run.sweep.run_study` warns about the rows it does not reuse.
     """
 
     index: int
@@ -126,6 +134,7 @@ class StudyCase:
     grid_index: int
     parameters: dict
     scenario: Scenario = field(repr=False)
+    at_default: dict = field(default_factory=dict, repr=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -325,9 +334,53 @@ def _nominal(scenario: Scenario, key: str):
     return getattr(getattr(scenario, section), name)
 
 
-def _case_id(index: int, scenario: Scenario, run: RunOptions, seed: int) -> str:
-    text = json.dumps({"scenario": scenario.to_dict(), "run": run.__dict__, "seed": seed}, sort_keys=True)
-    return f"{index:05d}-{hashlib.sha256(text.encode()).hexdigest()[:10]}"
+def _flat_values(scenario: Scenario, run: RunOptions) -> dict:
+    """The resolved scenario (without its free-text title) and the run options, by dotted key."""
+    out = {f"{section}.{k}": v for section, values in scenario.to_dict().items() if isinstance(values, dict)
+           for k, v in values.items()}
+    out.update({f"run.{k}": v for k, v in run.__dict__.items()})
+    return out
+
+
+_DEFAULTS: list = []  # the flat default values, computed once
+
+
+def _canonical(value) -> str:
+    return json.dumps(value, sort_keys=True, allow_nan=True)
+
+
+def case_identity(index: int, scenario: Scenario, run: RunOptions, seed: int) -> tuple[str, dict]:
+    """The case id and the values the case takes at their defaults (StudyCase docstring)."""
+    if not _DEFAULTS:
+        _DEFAULTS.append({k: _canonical(v) for k, v in _flat_values(default_scenario(), RunOptions()).items()})
+    defaults = _DEFAULTS[0]
+    flat = _flat_values(scenario, run)
+    changed = {k: v for k, v in flat.items() if defaults.get(k) != _canonical(v)}
+    at_default = _json_safe({k: v for k, v in flat.items() if k not in changed})
+    text = json.dumps({"id_version": CASE_ID_VERSION, "changed": changed, "seed": seed}, sort_keys=True)
+    return f"{index:05d}-{hashlib.sha256(text.encode()).hexdigest()[:10]}", at_default
+
+
+def row_mismatch(row: Mapping, case: "StudyCase") -> str | None:
+    """Why a table row with ``case``'s id cannot stand for it (None: it can).
+
+    The id covers the values that differ from the defaults; the row's ``defaults`` record holds the
+    values the case took at their defaults when the row was written. A key the row knows must
+    still hold that value (a changed default changes the physics); a key added since, at its
+    default, is fine; a key the row knows and the scenario no longer has is not.
+    """
+    old = row.get("defaults")
+    if not isinstance(old, Mapping):
+        return ("written before case ids version 2 (no 'defaults' record; ids then hashed the whole scenario, "
+                "so any new scenario key changed them)")
+    for key, value in old.items():
+        if key not in case.at_default:
+            if key not in _DEFAULTS[0]:
+                return f"the row has key {key!r}, which scenarios no longer have"
+            return f"{key} = {value!r} in the row (its default then) is not the case's value now"
+        if _canonical(case.at_default[key]) != _canonical(value):
+            return f"{key} = {value!r} in the row, the default is now {case.at_default[key]!r}"
+    return None
 
 
 def _expand(base: Scenario, run: RunOptions, grid: tuple, mc: MonteCarlo) -> tuple[StudyCase, ...]:
@@ -372,8 +425,8 @@ def _expand(base: Scenario, run: RunOptions, grid: tuple, mc: MonteCarlo) -> tup
                 drawn[d.key] = value
                 parameters[d.key] = value
             scenario = with_overrides(nominal, drawn) if drawn else nominal
-            cases.append(StudyCase(index, _case_id(index, scenario, run, seed), seed, g,
-                                   _json_safe(parameters), scenario))
+            case_id, at_default = case_identity(index, scenario, run, seed)
+            cases.append(StudyCase(index, case_id, seed, g, _json_safe(parameters), scenario, at_default))
     return tuple(cases)
 
 

@@ -22,7 +22,9 @@ modes and the stiffness factorisation: `memo` keeps them in this process (least 
 first out, `CACHE_SIZE` entries per kind), keyed on the frozen scenario sections they depend on
 (sim.run.spinup.prepare_spinup). A cached value is the value a fresh computation gives (the
 computations are deterministic), so caching changes timings, never results. The time spent
-filling the cache is reported per case (``cache_miss_s``): the per-case overhead of the benchmark.
+filling the cache is reported per case (``cache_miss_s``): the per-case overhead of the benchmark;
+``cpu_time_s`` is the worker's CPU time in the case (below ``wall_time_s`` when the worker waited
+for a core).
 """
 from __future__ import annotations
 
@@ -147,9 +149,10 @@ def run_case(task: tuple[StudyCase, RunOptions]) -> dict:
     records nothing.
     """
     case, run = task
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     _MISS_TIME[0] = 0.0
-    row = {"index": case.index, "case": case.case_id, "seed": case.seed, "parameters": case.parameters}
+    row = {"index": case.index, "case": case.case_id, "seed": case.seed, "parameters": case.parameters,
+           "defaults": case.at_default}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -161,5 +164,6 @@ def run_case(task: tuple[StudyCase, RunOptions]) -> dict:
     row["warnings"] = messages[:MAX_WARNINGS] + ([f"... and {len(messages) - MAX_WARNINGS} more warnings"]
                                                  if len(messages) > MAX_WARNINGS else [])
     row["wall_time_s"] = time.perf_counter() - start
+    row["cpu_time_s"] = time.process_time() - cpu
     row["cache_miss_s"] = _MISS_TIME[0]
     return row

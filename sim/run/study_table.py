@@ -10,13 +10,16 @@ files; JSON Lines needs no extra dependency, keeps nested parameters (lists of f
 Row (one JSON object per line)::
 
     index, case        case index and id (sim.run.study.StudyCase)
+    defaults           the scenario values and run options the case took at their defaults
+                       (not in the id; checked on --resume: sim.run.study.row_mismatch)
     seed               the case's seed (numpy.random.default_rng(seed) reproduces its draws)
     parameters         grid values and drawn values by dotted key
     status             'ok' or 'failed'
     summary            the case's scalar outputs (sim.run.study_cases), null if failed
     error              'ExceptionType: message' if failed, else null
     warnings           warning messages raised by the case
-    wall_time_s, cache_miss_s   timings (s): the case, and the cache filling inside it
+    wall_time_s, cache_miss_s, cpu_time_s
+                       timings (s): the case, the cache filling inside it, the worker's CPU time in it
 
 The file is a log in completion order; `table` returns the rows of a study's current cases sorted
 by index, which is the same whatever the order, the worker count or interruptions. Reading skips a
@@ -29,7 +32,7 @@ import json
 import os
 from pathlib import Path
 
-__all__ = ["append_row", "read_rows", "repair", "table", "encode_row"]
+__all__ = ["append_row", "read_rows", "repair", "table", "stale_rows", "encode_row"]
 
 
 def encode_row(row: dict) -> bytes:
@@ -96,14 +99,38 @@ def repair(path) -> int:
 
 
 def table(study, rows: list[dict]) -> list[dict]:
-    """The rows of ``study``'s current cases (matching case ids), one per case, sorted by index.
+    """The rows of ``study``'s current cases, one per case, sorted by index.
 
-    Rows of other case ids (an edited study resumed in the same directory) are left out; if a case
-    appears twice, the first row counts.
+    A row stands for a case when it has the case's id and its ``defaults`` record agrees
+    (sim.run.study.row_mismatch); other rows (an edited study resumed in the same directory, a
+    table written before a scenario default changed or before case ids version 2) are left out
+    (`stale_rows` says which and why); if a case has several such rows, the first one counts.
     """
-    ids = {c.case_id for c in study.cases}
+    return _match(study, rows)[0]
+
+
+def stale_rows(study, rows: list[dict]) -> list[tuple[dict, str]]:
+    """The rows of the table that stand for no case of ``study``, each with the reason."""
+    return _match(study, rows)[1]
+
+
+def _match(study, rows):
+    from gyroshape.sim.run.study import row_mismatch
+
+    cases = {c.case_id: c for c in study.cases}
     chosen: dict[str, dict] = {}
+    stale = []
     for row in rows:
-        if row.get("case") in ids and row["case"] not in chosen:
-            chosen[row["case"]] = row
-    return sorted(chosen.values(), key=lambda r: r["index"])
+        case = cases.get(row.get("case"))
+        if case is None:
+            stale.append((row, "no case of this study has its id (the study, or a scenario value it takes, "
+                               "changed since the row was written)" if isinstance(row.get("defaults"), dict) else
+                          "no case of this study has its id (written before case ids version 2, which hashed "
+                          "the whole scenario, so any new scenario key changed them)"))
+            continue
+        why = row_mismatch(row, case)
+        if why is not None:
+            stale.append((row, why))
+        elif case.case_id not in chosen:
+            chosen[case.case_id] = row
+    return sorted(chosen.values(), key=lambda r: r["index"]), stale

@@ -22,7 +22,8 @@ case is appended to the results table at once (sim.run.study_table), a failing c
 row with its error, and seeds are per case (sim.run.study).
 
 Nothing lost: ``resume=True`` skips the cases whose ids are already in the table (finished or
-failed), after truncating a torn last line; an interrupt (KeyboardInterrupt) cancels the pending
+failed), after truncating a torn last line, and warns (with the reason) about the rows that stand for
+no case of the study (sim.run.study_table.stale_rows): those cases run again, never mixed; an interrupt (KeyboardInterrupt) cancels the pending
 cases, ends the running ones at once (`stop_workers`: SIGTERM, then SIGKILL, to the worker
 processes) and leaves every finished row. Without ``resume`` an existing table is an error (no silent
 overwrite).
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import os
 import time
+import warnings
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,7 +43,7 @@ from typing import Callable
 
 from gyroshape.sim.run.study import Study
 from gyroshape.sim.run.study_cases import run_case
-from gyroshape.sim.run.study_table import append_row, read_rows, repair, table
+from gyroshape.sim.run.study_table import append_row, read_rows, repair, stale_rows, table
 
 __all__ = ["StudyOutcome", "run_study", "make_executor", "stop_workers", "EXECUTORS", "StudyInterrupted"]
 
@@ -130,8 +132,8 @@ def stop_workers(pool, grace: float = 2.0) -> None:
 
 
 def run_study(study: Study, *, workers: int | None = 1, executor: str = "process", resume: bool = False,
-              on_row: Callable[[dict], None] | None = None, on_start: Callable[[int, int], None] | None = None
-              ) -> StudyOutcome:
+              on_row: Callable[[dict], None] | None = None, on_start: Callable[[int, int], None] | None = None,
+              pool=None) -> StudyOutcome:
     """Run the cases of ``study`` not yet in its table; append each row as it finishes.
 
     Parameters
@@ -146,6 +148,10 @@ def run_study(study: Study, *, workers: int | None = 1, executor: str = "process
         Called with each new row, after it is written (progress).
     on_start : callable, optional
         Called with (cases to run, cases skipped) before the first case starts.
+    pool : concurrent.futures.Executor, optional
+        Run the cases on this executor (already started workers, e.g. a benchmark measuring the
+        throughput without the pool start-up) instead of making one from ``executor`` and
+        ``workers``; it is left running at the end (stopped on an interrupt, as its own).
 
     Raises
     ------
@@ -159,11 +165,18 @@ def run_study(study: Study, *, workers: int | None = 1, executor: str = "process
     if path.exists() and not resume:
         raise ValueError(f"results file {str(path)!r} exists: pass --resume to continue the study, "
                          "or remove it to start again")
-    pool = make_executor(executor, workers)
+    own = pool is None
+    if own:
+        pool = make_executor(executor, workers)
     if resume:
         repair(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    done = {row["case"] for row in table(study, read_rows(path))}
+    existing = read_rows(path)
+    done = {row["case"] for row in table(study, existing)}
+    stale = stale_rows(study, existing)
+    if stale:
+        warnings.warn(f"{len(stale)} of the {len(existing)} rows in {str(path)!r} stand for no case of this study "
+                      f"and are not reused (kept in the file): {stale[0][1]}; those cases run again", stacklevel=2)
     pending = [c for c in study.cases if c.case_id not in done]
     if on_start is not None:
         on_start(len(pending), len(done))
@@ -182,7 +195,8 @@ def run_study(study: Study, *, workers: int | None = 1, executor: str = "process
         except BaseException:
             stop_workers(pool)  # an interrupt (or an error here) must not wait for the running cases
             raise
-        pool.shutdown(wait=True)
+        if own:
+            pool.shutdown(wait=True)
     except KeyboardInterrupt:
         raise StudyInterrupted(f"study interrupted after {ran} new cases ({len(done) + ran} of {len(study.cases)} "
                                f"in {str(path)!r}); rerun with --resume to finish it") from None

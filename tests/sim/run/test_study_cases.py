@@ -1,4 +1,5 @@
 """What a study case computes: per-wheel momentum factors, failed wheels, the cache, recorded failures."""
+import os
 import warnings
 
 import numpy as np
@@ -59,6 +60,9 @@ def test_cached_case_equals_an_uncached_run():
     first = run_case((study.cases[0], study.run))
     second = run_case((study.cases[1], study.run))
     assert first["cache_miss_s"] > 0 and second["cache_miss_s"] == 0.0
+    assert first["cache_miss_s"] <= first["wall_time_s"]
+    for row in (first, second):  # a process's CPU time is at most wall time x cores (+ the 10 ms clock tick)
+        assert 0.0 < row["cpu_time_s"] <= row["wall_time_s"] * os.cpu_count() + 0.01
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         fresh = run_spinup(study.cases[1].scenario).summary()

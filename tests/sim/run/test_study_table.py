@@ -38,9 +38,9 @@ def test_corrupt_middle_line_is_an_error(tmp_path):
 
 def test_table_sorts_by_index_and_keeps_current_cases_only():
     study = study_from_dict({"base": {"solver": {"t_end": 1.0}}, "monte_carlo": {"samples": 3}})
-    ids = [c.case_id for c in study.cases]
-    rows = [{"index": 2, "case": ids[2]}, {"index": 9, "case": "old"}, {"index": 0, "case": ids[0]},
-            {"index": 0, "case": ids[0], "dup": True}]
+    ids, d = [c.case_id for c in study.cases], study.cases[0].at_default  # the same defaults in every case
+    rows = [{"index": 2, "case": ids[2], "defaults": d}, {"index": 9, "case": "old", "defaults": d},
+            {"index": 0, "case": ids[0], "defaults": d}, {"index": 0, "case": ids[0], "defaults": d, "dup": True}]
     out = table(study, rows)
     assert [r["index"] for r in out] == [0, 2] and "dup" not in out[0]
 
@@ -49,9 +49,10 @@ def test_percentiles_are_the_interpolated_order_statistics():
     """p5/p50/p95 of 21 values 0..20 (shuffled) are 1, 10, 19: positions p (n - 1) / 100 exactly."""
     study = study_from_dict({"base": {"solver": {"t_end": 1.0}}, "monte_carlo": {"samples": 22}})
     values = np.random.default_rng(0).permutation(21).astype(float)
-    rows = [{"index": i, "case": c.case_id, "status": "ok", "summary": {"y": v, "s": "text"}}
+    rows = [{"index": i, "case": c.case_id, "defaults": c.at_default, "status": "ok", "summary": {"y": v, "s": "text"}}
             for i, (c, v) in enumerate(zip(study.cases, values))]
-    rows.append({"index": 21, "case": study.cases[21].case_id, "status": "failed", "summary": None})
+    rows.append({"index": 21, "case": study.cases[21].case_id, "defaults": study.cases[21].at_default,
+                 "status": "failed", "summary": None})
     g = summarize(study, rows).groups[0]
     assert (g.n_ok, g.n_failed) == (21, 1)
     s = g.outputs["y"]
