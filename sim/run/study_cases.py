@@ -10,8 +10,10 @@ function as its command:
   (largest |h_i|, or max |h_r| N m s/m^2 for the field);
 * ``static``: `sim.run.static.static_equilibrium(...)`.to_dict() (as `gyroshape static --json`,
   without the profile arrays), plus ``relative_difference_from_linear``;
-* ``design``: the linear gyricity design as `gyroshape gyricity --json` reports it (consistent
-  optimum at the weight or target error of [gyricity], or the printed recipe).
+* ``design``: the gyricity design as `gyroshape gyricity --json` reports it (consistent optimum at
+  the weight or target error of [gyricity], or the printed recipe); with gyricity.design_plate =
+  'von-karman' the optimum on the von Karman plate with gyricity.stability_margin (plus its
+  ``feasible``, ``critical_load_factor``, ``linear_rms_error_relative``, ...), as the spin-ups fly it.
 
 Summaries keep the scalar entries only (numbers, strings, booleans, None); the timing entries
 (``*wall_time_s``) move out of the summary into the row, so that summaries of the same case are
@@ -122,6 +124,8 @@ def _design(scenario) -> dict:
     fem = memo("plate_model", (scenario.plate, scenario.mesh), lambda: plate_model(scenario)) if g.model == "fem" else None
     common = dict(omega=omega, curvature=g.curvature, model=g.model, measure=g.measure, n_knots=g.n_knots,
                   plate_model=fem)
+    if g.design_plate == "von-karman":
+        return _design_von_karman(scenario, common)
     if g.target_error is not None:
         result = optimum_for_target_error(g.target_error, params, **common)
     else:
@@ -131,6 +135,22 @@ def _design(scenario) -> dict:
             "rms_error_relative": float(result.rms_error_relative), "max_abs_h_r": float(result.max_abs_h_r),
             "total_momentum_magnitude": float(result.total_momentum_magnitude),
             "n_knots": int(np.asarray(result.field.knots).size)}
+
+
+def _design_von_karman(scenario, common: dict) -> dict:
+    """gyricity.design_plate = 'von-karman': the optimum on the von Karman plate, stable with
+    gyricity.stability_margin, as the spin-ups fly it (sim.run.spinup) and `gyroshape gyricity
+    --plate-model von-karman --json` reports it (its scalars: feasible, critical_load_factor, ...)."""
+    from gyroshape.gyricity.optimal_nonlinear import nonlinear_optimum, nonlinear_optimum_for_target_error
+
+    g = scenario.gyricity
+    if g.target_error is not None:
+        result = nonlinear_optimum_for_target_error(g.target_error, scenario.plate_params(),
+                                                    stability_margin=g.stability_margin, **common)
+    else:
+        result = nonlinear_optimum(scenario.plate_params(), weight=g.weight, stability_margin=g.stability_margin,
+                                   **common)
+    return _scalars(result.to_dict())
 
 
 def case_summary(case: StudyCase, run: RunOptions) -> dict:

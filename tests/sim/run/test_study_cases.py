@@ -90,3 +90,21 @@ def test_design_case_meets_its_target_and_static_case_reports_the_linear_differe
     assert s["relative_difference_from_linear"] == pytest.approx(
         (s["edge_displacement"] - s["linear_edge_displacement"]) / s["linear_edge_displacement"], rel=1e-12)
     assert isinstance(static.run, RunOptions) and study_cases.CACHE_SIZE >= 1
+
+
+def test_von_karman_design_case_meets_target_with_margin_and_is_the_linear_design_in_the_small_load_limit():
+    mesh = {"n_radial": 6, "n_circumferential": 12}
+    vk = {"base": {"mesh": mesh, "gyricity": {"target_error": 0.05, "design_plate": "von-karman"}},
+          "run": {"kind": "design"}}
+    s = run_case((study_from_dict(vk).cases[0], RunOptions("design")))["summary"]
+    assert s["plate_model"] == "von-karman" and s["feasible"] is True
+    assert 0.05 * (1 - 0.02) < s["rms_error_relative"] <= 0.05 * (1 + 1e-6)
+    assert s["critical_load_factor"] is None or s["critical_load_factor"] >= s["stability_margin"] == 1.2
+    # curvature 1e-4 1/m (1 % of the paper's): the load is small, the von Karman optimum is the linear one
+    small = {"mesh": mesh, "gyricity": {"weight": 1e-7, "curvature": 1e-4}}
+    rows = {plate: run_case((study_from_dict({"base": {**small, "gyricity": {**small["gyricity"],
+                                                                             "design_plate": plate}},
+                                              "run": {"kind": "design"}}).cases[0], RunOptions("design")))["summary"]
+            for plate in ("linear", "von-karman")}
+    for key in ("rms_error_relative", "max_abs_h_r", "total_momentum_magnitude"):
+        assert rows["von-karman"][key] == pytest.approx(rows["linear"][key], rel=2e-3), key
