@@ -76,7 +76,7 @@ def test_small_loads_von_karman_wheels_equal_the_linear_plate(wheel_model):
     # the end shape is the full linear FEM static shape of the wheels' couples (the basis holds it)
     # (motor: the ramp ends at 5 s at the layout's momenta, held to 1e-5 by the speed loop)
     w_static = _w(wheel_static_displacement(prep.model, prep.wheels, float(nonlinear.omega_B[-1, 2])))
-    assert np.abs(w_nl[-1] - w_static).max() < 5e-3 * np.abs(w_static).max()
+    assert np.abs(w_nl[-1] - w_static).max() < 2e-4 * np.abs(w_static).max()  # measured 1.2e-5, 2.3e-5
 
 
 @pytest.fixture(scope="module")
