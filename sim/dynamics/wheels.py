@@ -317,6 +317,13 @@ class WheelSet:
     motors : sim.dynamics.motor_wheels.MotorWheelLaw or None
         Model 'motor' only: each rotor's spin angle is a coordinate driven by this law
         (sim.dynamics.rotor_coupling); the housings carry the rotors' axial inertia as in 'gyrostat'.
+    motor_coupling : {'implicit', 'sampled'}
+        Model 'motor' only: 'implicit' keeps each spin angle as a coordinate (sim.dynamics.rotor_coupling);
+        'sampled' reduces the rotors to their axial momenta with the motor law sampled once per step
+        (sim.dynamics.motor_sampled; the housings then carry no rotor axial inertia, as in 'rotor').
+    sample_time : float or None
+        Coupling 'sampled' only: the motor drive's sample period (s), a whole multiple of the
+        integrator step; None: every step.
     """
 
     layout: WheelLayout
@@ -326,8 +333,14 @@ class WheelSet:
     point_interpolation: sp.csr_matrix = field(repr=False)
     torque_path: str = "matrix"
     motors: object = field(default=None, repr=False)
+    motor_coupling: str = "implicit"
+    sample_time: float | None = None
 
     def __post_init__(self) -> None:
+        if self.sample_time is not None and not (self.sample_time > 0.0 and np.isfinite(self.sample_time)):
+            raise ValueError(f"sample_time = {self.sample_time!r} s is invalid: valid is a finite value > 0")
+        if self.motor_coupling not in ("implicit", "sampled"):
+            raise ValueError(f"motor_coupling = {self.motor_coupling!r} is invalid: valid are implicit, sampled")
         if self.model not in WHEEL_MODELS:
             raise ValueError(f"wheel model = {self.model!r} is invalid: valid are {', '.join(WHEEL_MODELS)}")
         if self.torque_path not in TORQUE_PATHS:
@@ -466,11 +479,13 @@ class WheelSet:
         Returns positions (k, 3) (m), masses (k,) (kg), Cartesian mode shapes (k, 3, n_modes).
         """
         pr = self.properties
-        if self.model in ("gyrostat", "motor"):   # 'motor': the rotors' axial inertia moves with the housing
+        sampled = self.model == "motor" and self.motor_coupling == "sampled"
+        if self.model == "gyrostat" or (self.model == "motor" and not sampled):
+            # implicit 'motor': the rotors' axial inertia moves with the housing
             mass = pr.mass
             axial = pr.housing_axial_inertia + pr.rotor_axial_inertia
             transverse = pr.housing_transverse_inertia + pr.rotor_transverse_inertia
-        elif self.model == "rotor":
+        elif self.model == "rotor" or sampled:   # the rotors' axial motion is their momentum p_i
             mass = pr.mass
             axial = pr.housing_axial_inertia
             transverse = pr.housing_transverse_inertia + pr.rotor_transverse_inertia
@@ -720,6 +735,10 @@ def wheel_energy_and_momentum(model, result):
     if wheels.model == "rotor-body":
         kinetic, h, _ = rotor_energy_and_momentum(wheels, result.wheel_states)
         return kinetic, h
+    if wheels.model == "motor" and wheels.motor_coupling == "sampled":
+        from gyroshape.sim.dynamics.motor_sampled import sampled_energy_and_momentum
+
+        return sampled_energy_and_momentum(model, result)
     if wheels.model == "motor":
         from gyroshape.sim.dynamics.rotor_coupling import motor_energy_and_momentum
 

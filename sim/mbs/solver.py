@@ -148,6 +148,9 @@ def simulate(spacecraft: "Spacecraft", t_end: float, step: float = 5e-3, spectra
     if integrator == "newmark-index2":
         settings.timeIntegration.generalizedAlpha.useNewmark = True
         settings.timeIntegration.generalizedAlpha.useIndex2Constraints = True
+    configure = spacecraft.wheel_items.get("configure") if spacecraft.wheel_items else None
+    if configure is not None:  # items that need the step (sampled motor wheels, sim.mbs.motor_sampled)
+        configure(step, n_steps)
     finish = _install_progress(mbs, progress, progress_every) if progress is not None else None
     solver = exu.MainSolverImplicitSecondOrder()
     start = time.perf_counter()
@@ -194,6 +197,12 @@ def simulate(spacecraft: "Spacecraft", t_end: float, step: float = 5e-3, spectra
     motor_sensors = spacecraft.wheel_items.get("motor_sensors") if spacecraft.wheel_items else None
     if motor_sensors:  # wheel model 'motor': spin angles and rates (n, n_wheels)
         wheel_states = {name: _ro(mbs.GetSensorStoredData(k)[:, 1:]) for name, k in motor_sensors.items()}
+    records = spacecraft.wheel_items.get("wheel_records") if spacecraft.wheel_items else None
+    if records is not None:  # sampled motor wheels: one record per step, at the sensor times
+        wheel_states = dict(records(out["omega_B"], out["eta"], out["eta_dot"]))
+        times = wheel_states.pop("time")
+        if times.shape != t.shape or not np.allclose(times, t, rtol=0.0, atol=1e-9 * max(1.0, t_end)):
+            raise RuntimeError(f"sampled motor wheels recorded {times.shape[0]} steps for {t.shape[0]} sensor times")
     return SimulationResult(time=_ro(t), **{k: _ro(v) for k, v in out.items()}, step=step,
                             spectral_radius=spectral_radius, n_steps=int(it.currentStepIndex) - 1,
                             newton_iterations=newton, jacobian_updates=jac, wall_time=wall,

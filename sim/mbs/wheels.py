@@ -40,6 +40,10 @@ def add_wheel_items(mbs, model, body, node_frame) -> dict:
     ovt = exu.OutputVariableType
     items: dict = {"mount_markers": [], "rotor_nodes": [], "rotor_bodies": [], "rotor_markers": [],
                    "joints": [], "torque_loads": [], "callbacks": []}
+    if wheels.model == "motor" and wheels.motor_coupling == "sampled":  # rotors as momenta (sim.mbs.motor_sampled)
+        from gyroshape.sim.mbs.motor_sampled import add_sampled_motor_items
+
+        return add_sampled_motor_items(mbs, model, body, node_frame)
     if wheels.model == "motor":  # rotors with spin coordinates (sim.mbs.motor_wheels)
         from gyroshape.sim.mbs.motor_wheels import add_motor_wheel_items
 

@@ -152,13 +152,18 @@ def bench_wheels(scenario=None) -> BenchTable:
     runs = [("no gyricity (bare FFRF body)", continuous, {"gyricity": None, "initial_eta": eta0,
                                                           "initial_eta_dot": eta_dot0}, 0),
             ("continuous gyricity", continuous, {}, 0)]
-    for model in ("gyrostat", "rotor", "motor"):
+    for model in ("gyrostat", "rotor", "motor", "motor-50ms", "motor-implicit"):
         # 'motor': rotors with spin coordinates, motors holding h_i / J_a (sim.mbs.motor_wheels); the
         # speed limit above the realistic wheels' 6000 rpm rating so that nothing saturates
-        extra = {"wheels.speed_limit": 700.0, "wheels.torque_limit": 10.0} if model == "motor" else {}
+        extra = {"wheels.speed_limit": 700.0, "wheels.torque_limit": 10.0} if model.startswith("motor") else {}
+        if model == "motor-implicit":
+            extra["wheels.motor_coupling"] = "implicit"
+        if model == "motor-50ms":   # the drive sampled at 20 Hz (5 steps)
+            extra["wheels.sample_time"] = 0.05
         with warnings.catch_warnings():  # the realistic wheels' footprints overhang edge and hole (named warning)
             warnings.simplefilter("ignore", RuntimeWarning)
-            prep = prepare_spinup(with_overrides(base, {"wheels.layout": "8x16", "wheels.model": model, **extra}))
+            prep = prepare_spinup(with_overrides(base, {"wheels.layout": "8x16", "wheels.model": model.split("-")[0],
+                                                        **extra}))
         ws = prep.wheels
         # both wheel models start quasi-statically (the same start as the continuous run)
         q0, q_dot0 = quasi_static_initial_state(ws.augment_body_data(prep.body),
@@ -168,7 +173,7 @@ def bench_wheels(scenario=None) -> BenchTable:
     rows = []
     walls = {}
     for label, prep, overrides, n_wheels in runs:
-        repeat = 1 if "'motor'" in label else 3   # the motor run is ~20x longer
+        repeat = 1 if "'motor-implicit'" in label else 3   # the implicit motor run is ~20x longer
         best = min((simulate_prepared(prep, **overrides)[1] for _ in range(repeat)), key=lambda raw: raw.wall_time)
         walls[label] = best.wall_time / best.n_steps
         rows.append((label, prep.body.n_modes, best.n_steps, best.newton_iterations / best.n_steps, best.wall_time,
@@ -177,9 +182,13 @@ def bench_wheels(scenario=None) -> BenchTable:
     notes = tuple(f"{label}: cost per wheel per step versus continuous gyricity "
                   f"{1e9 * (walls[label] - reference) / n:.3g} ns" for label, _, _, n in runs if n)
     motor_ratio = walls["128 wheels, 'motor'"] / reference
-    notes += (f"128 motor-wheel items ('motor') versus continuous gyricity, same run: "
-              f"{motor_ratio:.3g}x per step (issue 11 target <= 3x; "
-              "best of 1 for 'motor', of 3 for the others)",)
+    implicit_ratio = walls["128 wheels, 'motor-implicit'"] / reference
+    label_50ms = "128 wheels, 'motor-50ms'"
+    notes += (f"128 motor wheels ('motor', sampled motor law) versus continuous gyricity, same run: "
+              f"{motor_ratio:.3g}x per step (issue 11 target <= 3x); drive sampled every 50 ms: "
+              f"{walls[label_50ms] / reference:.3g}x; with a spin coordinate per rotor "
+              f"('motor-implicit', wheels.motor_coupling = 'implicit'): {implicit_ratio:.3g}x "
+              "(best of 1 for 'motor-implicit', of 3 for the others)",)
     return BenchTable("Spin-up with 128 discrete wheels, paper case, 60 s simulated (solver time, best of 3)",
                       ("configuration", "modes", "steps", "newton_per_step", "solver_s", "us_per_step",
                        "x_real_time"), tuple(rows),

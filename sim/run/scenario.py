@@ -25,8 +25,10 @@ Schema (SI units; defaults in brackets)::
                 | 'motor', no faults], wheel_mass [- kg], rotor_fraction [-],
                 capacity [- N m s], momentum_factors [-] (one factor, or one per wheel, on the
                 wheels' stored momenta; 0 = a failed wheel; the wheels are sized on the nominal momenta)
-                model 'motor' (rotors with a spin coordinate and a motor, sim.dynamics.motor_wheels):
-                motor_preset [-] ('honeywell-hr12' | '-hr14' | '-hr16'; else MotorParams defaults),
+                model 'motor' (rotors driven by a motor, sim.dynamics.motor_wheels): motor_coupling
+                ['sampled'] ('sampled': rotors as axial momenta, motor law sampled once per step,
+                sim.dynamics.motor_sampled; 'implicit': a spin coordinate per rotor), sample_time [- s]
+                (the sampled drive's period, a multiple of solver.step; unset: every step), motor_preset [-] ('honeywell-hr12' | '-hr14' | '-hr16'; else MotorParams defaults),
                 torque_limit [- N m], speed_limit [- rad/s], power_limit [- W], viscous_friction
                 [- N m s/rad], coulomb_friction [- N m], loop_bandwidth [- rad/s] (override the preset),
                 ramp_time [0 s] (speed command from 0 to the stored momenta / J_a, smooth; 0: held from
@@ -441,6 +443,11 @@ class WheelsSection(_Section):
     coulomb_friction: float | None = _key(None, "float", "N m", "bearing Coulomb friction c_c", optional=True,
                                           **_NONNEGATIVE)
     loop_bandwidth: float | None = _key(None, "float", "rad/s", "speed-loop bandwidth", optional=True, **_POSITIVE)
+    motor_coupling: str = _key("sampled", "str", "", "motor wheels: rotors as momenta with the motor law sampled "
+                               "once per step ('sampled', fast) or spin coordinates ('implicit')",
+                               choices=("sampled", "implicit"))
+    sample_time: float | None = _key(None, "float", "s", "motor drive sample period (coupling 'sampled'; a whole "
+                                     "multiple of solver.step; None: every step)", optional=True, **_POSITIVE)
     ramp_time: float = _key(0.0, "float", "s", "speed command ramp from 0 to the stored momenta (0: held)",
                             **_NONNEGATIVE)
     ramp_start: float = _key(0.0, "float", "s", "start of the speed command ramp", **_NONNEGATIVE)
@@ -458,7 +465,8 @@ class WheelsSection(_Section):
                 if getattr(self, name) is not None:
                     raise ValueError(f"wheels.{name} = {getattr(self, name)!r} is given but wheels.model = "
                                      f"{self.model!r}: the motor keys need wheels.model = 'motor'")
-            for name, default in (("ramp_time", 0.0), ("ramp_start", 0.0), ("faults", ()), ("start_curvature", None)):
+            for name, default in (("ramp_time", 0.0), ("ramp_start", 0.0), ("faults", ()), ("start_curvature", None),
+                                  ("motor_coupling", "sampled"), ("sample_time", None)):
                 if getattr(self, name) != default:
                     raise ValueError(f"wheels.{name} = {getattr(self, name)!r} is given but wheels.model = "
                                      f"{self.model!r}: it needs wheels.model = 'motor'")
@@ -632,6 +640,15 @@ class Scenario:
                              "wheels realise a gyricity field, choose method 'consistent' or 'paper'")
         if self.control.feedback:
             self._check_feedback()
+        sample_time = self.wheels.sample_time
+        if sample_time is not None:
+            ratio = sample_time / self.solver.step
+            if self.wheels.motor_coupling != "sampled":
+                raise ValueError(f"wheels.sample_time = {sample_time!r} is invalid with wheels.motor_coupling = "
+                                 f"{self.wheels.motor_coupling!r}: it needs motor_coupling = 'sampled'")
+            if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio:
+                raise ValueError(f"wheels.sample_time = {sample_time!r} is invalid: valid range is a whole multiple "
+                                 f"(>= 1) of solver.step = {self.solver.step!r} s")
 
     def _check_feedback(self) -> None:
         """[control] feedback needs motor wheels and a sample period on the solver's grid."""

@@ -425,8 +425,8 @@ def run_spinup(scenario: Scenario, *, memo=no_memo, progress=None) -> SpinupResu
                           f"{100 * (w_vk - w_lin) / w_lin:+.3g} % (run with plate.model = 'von-karman')",
                           RuntimeWarning, stacklevel=2)
     if wheels is not None:  # the wheels' own load on the retained modes
-        # motor wheels: at the momenta they hold at the end (J_a psi_dot(t_end); a failed wheel's decayed)
-        h_end = telemetry["fields"]["wheel_momentum"][-1] if telemetry else None
+        # motor wheels: at the momenta their operator holds at the end (a failed wheel's decayed)
+        h_end = telemetry["operator_momenta"][-1] if telemetry else None
         if von_karman_body:  # the full 2-D von Karman FEM under the wheels' couples (sim.run.nonlinear_wheels)
             from gyroshape.sim.run.nonlinear_wheels import von_karman_wheel_static
 

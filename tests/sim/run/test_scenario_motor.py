@@ -28,6 +28,10 @@ def test_fault_kinds_are_the_motor_laws():
     ({**MOTOR, "faults": [{"wheel": 1, "time": 1.0}]}, {}, "exactly the keys wheel, time, kind"),
     ({**MOTOR, "speed_limit": 0.0}, {}, r"wheels.speed_limit = 0.0 is invalid: valid range is > 0 \(rad/s\)"),
     (MOTOR, {"law": "constant"}, "spin.law = 'constant' is invalid with spin.control = 'open-loop'"),
+    ({**MOTOR, "motor_coupling": "lagged"}, {}, "wheels.motor_coupling = 'lagged'"),
+    ({**MOTOR, "sample_time": 0.015}, {}, r"wheels.sample_time = 0.015 is invalid: valid range is a whole multiple"),
+    ({**MOTOR, "sample_time": 0.05, "motor_coupling": "implicit"}, {}, "it needs motor_coupling = 'sampled'"),
+    ({"layout": "2x4", "sample_time": 0.05}, {}, "wheels.sample_time = 0.05 is given but wheels.model = 'gyrostat'"),
 ])
 def test_bad_motor_keys_name_the_key(wheels, spin, message):
     with pytest.raises(ValueError, match=message):

@@ -1,0 +1,460 @@
+"""Motor wheels with a sampled (digital) motor torque: the rotors reduced to their axial momenta.
+
+Wheel model ``'motor'`` with ``wheels.motor_coupling = 'sampled'`` (the fast path; the implicit
+model with a spin coordinate per rotor is sim.dynamics.rotor_coupling). Same rotors, same motor
+law (sim.dynamics.motor_wheels), same Lagrangian; what differs is where the motor torque is
+evaluated.
+
+Reduction. The rotor's spin angle psi_i is cyclic, so its conjugate momentum, the absolute axial
+momentum p_i = J_a (psi_dot_i + g_i) (g_i the housing's axial rate, rotor_coupling), obeys
+dp_i/dt = tau_i exactly, whatever the structure does. With the motor torque tau_i(t) given, the
+Routhian R = L - sum p_i psi_dot_i is the structure's Lagrangian with the housings WITHOUT the
+rotors' axial inertia (as for the free-rotor model 'rotor', sim.dynamics.wheels) plus
+sum_i p_i(t) g_i - p_i^2 / (2 J_a). Its Euler-Lagrange equations are the gyrostat's with the stored
+momentum h_i := p_i(t) plus the motor's reaction on the housing, -tau_i dg_i/dv:
+
+    frame rotation:  (H_w x omega) - Q_p^T eta_dot   - sum_i tau_i (a_i + Q_i^T eta)
+    modes:           Q_p omega + S_p eta_dot          - sum_i tau_i (P_i^T a_i - 1/2 S_i eta)
+
+with H_w = sum p_i (a_i + Q_i^T eta), Q_p = sum p_i Q_i, S_p = sum p_i S_i (maps of
+sim.dynamics.rotor_coupling.RotorCoupling). For given p and tau these are a skew damping matrix
+D(p), a stiffness K(tau) and a constant force f0(tau) over [frame (6), modes] (`step_matrices`):
+constant C++ matrices within a step. The relative spin (the speed output) follows from the state:
+psi_dot_i = p_i / J_a - g_i (`relative_speeds`).
+
+Sampling (the deviation, stated): the motor law tau_i = u_i - f_i - b_i (speed loop, limits,
+friction, faults) is evaluated once per integrator step, from the converged state at t_k, and
+acts from t_{k+1} on (one step of computation delay, as a digital wheel drive), linear in between
+(first-order hold). Generalized-alpha at spectral radius 1 integrates forces by the trapezoidal
+rule, so the rotors' momenta are advanced by the same rule,
+
+    p_{k+1} = p_k + (h / 2) (tau(t_k) + tau(t_{k+1})),
+
+and the impulse the structure receives equals the rotors' change in every step: the total
+angular momentum balance closes to the solver's tolerance. Friction is sampled likewise: keep
+the step well below the friction and brake time constants (J_a / c_v, seize_time) and the loop's
+1 / bandwidth (stable for h * bandwidth << 1; default 5 rad/s at 10 ms: 0.05).
+
+Second-order term: the frame torque H_w x omega uses the modal coordinates of the step's end,
+predicted as eta_k + h eta_dot_k (it is workless for any H_w; the prediction affects only the
+momentum balance, at second order in h).
+
+Energy (`sampled_energy_and_momentum`): the structure (housings without the rotors' axial inertia)
+plus sum p_i^2 / (2 J_a); its change is the motor work minus the friction dissipation,
+integral of sum tau_i psi_dot_i dt (trapezoidal rule on the samples, `sampled_energy_flows`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from gyroshape.models.arrays import readonly as _ro
+from gyroshape.sim.dynamics.ffrf import skew
+from gyroshape.sim.dynamics.rotor_coupling import RotorCoupling, rotor_coupling
+
+def _scatter(columns: np.ndarray):
+    """(rows, cols, values) of the non-zero entries of a linear map given by its columns (flat output)."""
+    rows, cols = np.nonzero(columns)
+    return rows, cols, columns[rows, cols]
+
+
+__all__ = ["MOTOR_COUPLINGS", "SampledRotorOperators", "SampledMotorLoop", "sample_steps", "sampled_operators",
+           "sampled_energy_and_momentum", "sampled_energy_flows"]
+
+#: wheels.motor_coupling: 'sampled' (this module, fast) or 'implicit' (spin coordinates, sim.dynamics.rotor_coupling)
+MOTOR_COUPLINGS = ("sampled", "implicit")
+
+
+@dataclass(frozen=True)
+class SampledRotorOperators:
+    """The structure-side operators of n_w rotors reduced to their axial momenta (module docstring).
+
+    Attributes
+    ----------
+    coupling : sim.dynamics.rotor_coupling.RotorCoupling
+        The maps a_i, P_i^T a_i, Q_i, S_i and J_a.
+    """
+
+    coupling: RotorCoupling
+    _w: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        c = self.coupling
+        n_w, n_m = c.n_wheels, c.n_modes
+        # compact stacked map W = [a (3) | Q as (m, k) (3 n_m) | S upper triangle (n_m (n_m - 1) / 2) | P^T a (n_m)]:
+        # every per-step sum over wheels is ONE product with it: sums = W^T [p, tau]
+        upper = np.triu_indices(n_m, 1)
+        w = np.hstack([c.axes_B, c.q_maps.reshape(n_w, 3 * n_m), c.s_maps[:, upper[0], upper[1]], c.axis_modal])
+        object.__setattr__(self, "_w", np.ascontiguousarray(w))
+        object.__setattr__(self, "_wt", np.ascontiguousarray(w.T))
+        object.__setattr__(self, "_upper", upper)
+        # D (without the eta part of H_w), K and f0 are linear in the sums: each entry is +-1 or +-1/2
+        # times one sum. The scatter maps are read off the reference construction, one column at a time.
+        n_s = w.shape[1]
+        d_cols, kf_cols = [], []
+        for j in range(n_s):
+            unit = np.zeros(n_s)
+            unit[j] = 1.0
+            d, k, f0 = self._matrices_from_sums(unit, unit)
+            d_cols.append(d.ravel())
+            kf_cols.append(np.concatenate([k.ravel(), f0]))
+        object.__setattr__(self, "_scatter_d", _scatter(np.column_stack(d_cols)))
+        object.__setattr__(self, "_scatter_kf", _scatter(np.column_stack(kf_cols)))
+
+    def _matrices_from_sums(self, sums_p, sums_tau):
+        """Reference construction of (D without the eta part, K, f0) from the sums over wheels."""
+        n_m = self.coupling.n_modes
+        n = 6 + n_m
+        n_u = n_m * (n_m - 1) // 2
+        c1, c2, c3 = 3, 3 + 3 * n_m, 3 + 3 * n_m + n_u
+
+        def parts(sums):
+            s = np.zeros((n_m, n_m))
+            s[self._upper] = sums[c2:c3]
+            return sums[:c1], sums[c1:c2].reshape(n_m, 3), s - s.T, sums[c3:]
+
+        a_p, q_p, s_p, _ = parts(sums_p)
+        a_t, q_t, s_t, b_t = parts(sums_tau)
+        d, k, f0 = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+        d[3:6, 3:6] = -skew(a_p)
+        d[3:6, 6:] = q_p.T
+        d[6:, 3:6] = -q_p
+        d[6:, 6:] = -s_p
+        k[3:6, 6:] = q_t.T
+        k[6:, 6:] = -0.5 * s_t
+        f0[3:6] = -a_t
+        f0[6:] = -b_t
+        return d, k, f0
+
+    @property
+    def n_modes(self) -> int:
+        return self.coupling.n_modes
+
+    @property
+    def n_wheels(self) -> int:
+        return self.coupling.n_wheels
+
+    @property
+    def axial_inertia(self) -> float:
+        return self.coupling.axial_inertia
+
+    def _split(self, sums):
+        n_m = self.n_modes
+        c1, c2, c3 = 3, 3 + 3 * n_m, 3 + 3 * n_m + n_m * n_m
+        return (sums[:c1], sums[c1:c2].reshape(n_m, 3), sums[c2:c3].reshape(n_m, n_m), sums[c3:])
+
+    def step_matrices(self, momenta, torques, eta):
+        """Damping D, stiffness K and force f0 over [frame (6), modes] for one step (module docstring).
+
+        The structure's generalized force is f0 - D q_t - K q (Exudyn's ObjectGenericODE2 convention).
+
+        Parameters
+        ----------
+        momenta : (n_w,) array
+            Absolute axial momenta p_i at the step's end (N m s).
+        torques : (n_w,) array
+            Axial torques tau_i acting at the step's end (N m).
+        eta : (n_m,) array
+            Modal coordinates for the workless frame term H_w x omega (-).
+
+        Returns
+        -------
+        (D, K, f0): (n, n), (n, n), (n,) with n = 6 + n_modes (N m s, N m, N m); new arrays.
+        """
+        return (self.damping_from_sums(self._wt @ np.asarray(momenta, dtype=float), eta),
+                *self.torque_matrices_from_sums(self._wt @ np.asarray(torques, dtype=float)))
+
+    def damping_from_sums(self, sums, eta) -> np.ndarray:
+        """D (n, n) (N m s) from the sums W^T p over wheels and the modal coordinates eta (n_m,) (-)."""
+        n = 6 + self.n_modes
+        rows, cols, values = self._scatter_d
+        d = np.zeros(n * n)
+        d[rows] = values * sums[cols]
+        d = d.reshape(n, n)
+        hx, hy, hz = d[3:6, 6:] @ eta                               # the eta part of H_w: Q_p^T eta
+        d[3, 4] += hz
+        d[3, 5] -= hy
+        d[4, 5] += hx
+        d[4, 3] -= hz
+        d[5, 3] += hy
+        d[5, 4] -= hx
+        return d
+
+    def torque_matrices_from_sums(self, sums) -> tuple[np.ndarray, np.ndarray]:
+        """(K (n, n), f0 (n,)) (N m) from the sums W^T tau over wheels."""
+        n = 6 + self.n_modes
+        rows, cols, values = self._scatter_kf
+        kf = np.zeros(n * n + n)
+        kf[rows] = values * sums[cols]
+        return kf[:n * n].reshape(n, n), kf[n * n:]
+
+    def housing_axial_rates(self, omega_B, eta, eta_dot) -> np.ndarray:
+        """g_i (n_w,) (rad/s) at one state: a_i . omega + (P_i^T a_i) . eta_dot + eta^T Q_i omega + 1/2 eta^T S_i eta_dot."""
+        n_m = self.n_modes
+        c1, c2 = 3, 3 + 3 * n_m
+        eta, eta_dot = np.asarray(eta, dtype=float), np.asarray(eta_dot, dtype=float)
+        x = np.empty(self._w.shape[1])
+        x[:c1] = omega_B
+        np.multiply.outer(eta, omega_B, out=x[c1:c2].reshape(n_m, 3))
+        cross = np.multiply.outer(eta, eta_dot)
+        x[c2:-n_m] = 0.5 * (cross - cross.T)[self._upper]          # 1/2 eta^T S eta_dot, S skew
+        x[-n_m:] = eta_dot
+        return self._w @ x
+
+    def housing_axial_rates_series(self, omega_B, eta, eta_dot) -> np.ndarray:
+        """g (n, n_w) (rad/s) for state series omega_B (n, 3), eta and eta_dot (n, n_m)."""
+        omega_B, eta, eta_dot = (np.asarray(x, dtype=float) for x in (omega_B, eta, eta_dot))
+        n_m = self.n_modes
+        cross = np.einsum("tm,tn->tmn", eta, eta_dot)
+        x = np.hstack([omega_B, np.einsum("tm,tk->tmk", eta, omega_B).reshape(-1, 3 * n_m),
+                       0.5 * (cross - np.swapaxes(cross, 1, 2))[:, self._upper[0], self._upper[1]], eta_dot])
+        return x @ self._w.T
+
+    def relative_speeds(self, momenta, omega_B, eta, eta_dot) -> np.ndarray:
+        """psi_dot_i = p_i / J_a - g_i (n_w,) (rad/s) at one state."""
+        return np.asarray(momenta, dtype=float) / self.axial_inertia - self.housing_axial_rates(omega_B, eta, eta_dot)
+
+
+def sample_steps(wheels, step: float) -> int:
+    """Integrator steps per control sample: the wheels' ``sample_time`` over ``step`` (s); 1 if unset.
+
+    A sample time that is not a whole multiple of the step (to 1e-9) is rejected.
+    """
+    sample_time = getattr(wheels, "sample_time", None)
+    if sample_time is None:
+        return 1
+    ratio = sample_time / step
+    n = int(round(ratio))
+    if n < 1 or abs(ratio - n) > 1e-9 * max(1.0, ratio):
+        raise ValueError(f"wheels.sample_time = {sample_time!r} s is invalid with solver.step = {step!r} s: valid is a "
+                         "whole multiple (>= 1) of the step")
+    return n
+
+
+def sampled_operators(wheels, mode_shapes) -> SampledRotorOperators:
+    """`SampledRotorOperators` of a WheelSet (model 'motor') on the body's FEM mode shapes."""
+    return SampledRotorOperators(rotor_coupling(wheels, mode_shapes))
+
+
+class SampledMotorLoop:
+    """The discrete-time rotor states of a sampled motor-wheel run (module docstring).
+
+    Call `start` with the initial state, then `advance` after every converged step. The motor law
+    is evaluated every ``sample_steps`` steps (the drive's sample period); each `advance` returns
+    the matrices to write for the next step's end: (D, K, f0) at a control sample, (D, None, None)
+    between samples (K and f0 depend on the torque only). `records` gives the per-step series.
+
+    Parameters
+    ----------
+    operators : SampledRotorOperators
+    law : sim.dynamics.motor_wheels.MotorWheelLaw
+        The motor law (speed loop, limits, friction, faults): ``law.axial_torque_value`` at the
+        control samples, ``law.state`` for the telemetry.
+    step : float
+        Planned integrator step h (s), > 0 (each advance takes its actual step from the times).
+    sample_steps : int
+        Steps per control sample (>= 1; 1: the law at every step).
+
+    Notes
+    -----
+    The speed loop's integral uses the relative spin angle integrated by the trapezoidal rule
+    over the control samples (a digital integrator); the recorded angle psi integrates every step.
+    """
+
+    def __init__(self, operators: SampledRotorOperators, law, step: float, sample_steps: int = 1) -> None:
+        if not step > 0.0:
+            raise ValueError(f"step = {step!r} s is invalid: valid is > 0")
+        if isinstance(sample_steps, bool) or not isinstance(sample_steps, int) or sample_steps < 1:
+            raise ValueError(f"sample_steps = {sample_steps!r} is invalid: valid is an integer >= 1")
+        self.operators = operators
+        self.law = law
+        self.step = float(step)
+        self.sample_steps = sample_steps
+        self._times: list = []
+        self._momenta: list = []
+        self._source: list = []          # per step: the control sample whose torque acts at it
+        self._samples: list = []         # per control sample: (t, psi_law, psi_dot, tau)
+
+    @property
+    def last_time(self) -> float:
+        """Time of the last recorded step (s); -inf before `start`."""
+        return self._times[-1] if self._times else -np.inf
+
+    def _control(self, t, omega_B, eta, eta_dot, p):
+        """A control sample at time t: the torque acting from the next step on."""
+        ops = self.operators
+        psi_dot = ops.relative_speeds(p, omega_B, eta, eta_dot)
+        if self._samples:
+            t0, psi0, psi_dot0, _ = self._samples[-1]
+            psi = psi0 + (0.5 * (t - t0)) * (psi_dot0 + psi_dot)
+        else:
+            psi = np.zeros_like(psi_dot)
+        tau = np.asarray(self.law.axial_torque_value(t, psi, psi_dot), dtype=float)
+        self._samples.append((t, psi, psi_dot, tau))
+        self._tau_sums = ops._wt @ tau
+        return tau
+
+    def _matrices(self, eta, eta_dot, with_torque: bool):
+        ops = self.operators
+        d = ops.damping_from_sums(self._p_sums_next, eta + self.step * eta_dot)
+        if not with_torque:
+            return d, None, None
+        k, f0 = ops.torque_matrices_from_sums(self._tau_sums)
+        return d, k, f0
+
+    def start(self, t, omega_B, eta, eta_dot, psi_dot):
+        """Step 0 at time t (s) with the relative speeds psi_dot (n_w,) (rad/s).
+
+        Returns ((D, K, f0) acting at t, for the initial accelerations; (D, K, f0) for the first
+        step's end). The torque of sample 0 acts at t and from the first step's end on.
+        """
+        eta, eta_dot = np.asarray(eta, dtype=float), np.asarray(eta_dot, dtype=float)
+        ops = self.operators
+        p = ops.axial_inertia * (np.asarray(psi_dot, dtype=float) + ops.housing_axial_rates(omega_B, eta, eta_dot))
+        self._times.append(float(t))
+        self._momenta.append(p)
+        self._source.append(0)
+        tau = self._control(t, omega_B, eta, eta_dot, p)
+        self._tau_acting = tau
+        self._p = p
+        self._p_sums = ops._wt @ p
+        initial = (ops.damping_from_sums(self._p_sums, eta),) + ops.torque_matrices_from_sums(self._tau_sums)
+        self._p_sums_next = self._p_sums + self.step * self._tau_sums
+        return initial, self._matrices(eta, eta_dot, True)
+
+    def advance(self, t, omega_B, eta, eta_dot):
+        """Record the converged step at time t (s); returns the matrices for the next step's end
+        ((D, K, f0) after a control sample, else (D, None, None))."""
+        h = t - self._times[-1]
+        n_s = len(self._samples)
+        # the torque acting at t is the last sample's; at the step after a sample the trapezoid
+        # averages the previous and the new one (tau_prev_sums kept for exactly that step)
+        if self._source[-1] != n_s - 1:   # first step after sample n_s - 1
+            prev = self._samples[n_s - 2][3] if n_s > 1 else self._tau_acting
+            tau = self._samples[-1][3]
+            p = self._p + (0.5 * h) * (prev + tau)
+            self._p_sums = self._p_sums + (0.5 * h) * (self._prev_tau_sums + self._tau_sums)
+        else:
+            tau = self._samples[-1][3]
+            p = self._p + h * tau
+            self._p_sums = self._p_sums + h * self._tau_sums
+        self._p = p
+        self._times.append(float(t))
+        self._momenta.append(p)
+        self._source.append(n_s - 1)
+        eta, eta_dot = np.asarray(eta, dtype=float), np.asarray(eta_dot, dtype=float)
+        sample = (len(self._times) - 1) % self.sample_steps == 0
+        if sample:
+            self._prev_tau_sums = self._tau_sums
+            self._control(t, omega_B, eta, eta_dot, p)
+            self._p_sums_next = self._p_sums + (0.5 * self.step) * (self._prev_tau_sums + self._tau_sums)
+        else:
+            self._p_sums_next = self._p_sums + self.step * self._tau_sums
+        return self._matrices(eta, eta_dot, sample)
+
+    def records(self, omega_B, eta, eta_dot) -> dict:
+        """Per-step series from the structure's states at the same steps.
+
+        Parameters
+        ----------
+        omega_B : (n, 3) (rad/s); eta, eta_dot : (n, n_m) (-, 1/s): the sensor series of the run.
+
+        Returns
+        -------
+        dict of (n, n_w) arrays: 'psi' (rad), 'psi_dot' (rad/s), 'momentum_abs' p (N m s),
+        'housing_increments' (n, 2, n_w): the housing's axial angle increment over the step from
+        each sample, with the mount of the step's start and of its end (rad; last row 0),
+        'axial_torque' tau acting at each step (N m), 'law_psi' and 'law_psi_dot' (the law's inputs
+        at the sample whose torque acts, rad and rad/s), and 'time' (n,) (s).
+        """
+        t = np.asarray(self._times)
+        if np.shape(omega_B)[0] != t.shape[0]:
+            raise ValueError(f"sampled motor loop: {t.shape[0]} steps recorded, {np.shape(omega_B)[0]} states given")
+        p = np.asarray(self._momenta)
+        ops = self.operators
+        g = ops.housing_axial_rates_series(omega_B, eta, eta_dot)
+        psi_dot = p / ops.axial_inertia - g
+        # the housing's axial angle increment over each step, c_i(eta) . dq with dq = h (v_k + v_k+1) / 2
+        # (generalized-alpha's own increment) and the mount at either end of the step
+        half = 0.5 * np.diff(t)[:, None]
+        increments = np.zeros((t.shape[0], 2, p.shape[1]))
+        increments[:-1, 0] = half * (g[:-1] + ops.housing_axial_rates_series(omega_B[1:], eta[:-1], eta_dot[1:]))
+        increments[:-1, 1] = half * (ops.housing_axial_rates_series(omega_B[:-1], eta[1:], eta_dot[:-1]) + g[1:])
+        psi = np.concatenate([np.zeros((1, p.shape[1])),
+                              np.cumsum(0.5 * np.diff(t)[:, None] * (psi_dot[1:] + psi_dot[:-1]), axis=0)])
+        src = np.asarray(self._source)   # the control sample whose torque acts at each step
+        samples = self._samples
+        tau = np.asarray([samples[k][3] for k in range(len(samples))])
+        law_t = np.asarray([samples[k][0] for k in range(len(samples))])
+        law_psi = np.asarray([samples[k][1] for k in range(len(samples))])
+        law_psi_dot = np.asarray([samples[k][2] for k in range(len(samples))])
+        return {"time": _ro(t), "psi": _ro(psi), "psi_dot": _ro(psi_dot), "momentum_abs": _ro(p),
+                "housing_increments": _ro(increments),
+                "axial_torque": _ro(tau[src]), "law_time": _ro(law_t[src]), "law_psi": _ro(law_psi[src]),
+                "law_psi_dot": _ro(law_psi_dot[src])}
+
+
+def sampled_energy_and_momentum(model, result):
+    """Rotor energy sum p_i^2 / (2 J_a) (n,) (J) and angular momentum R H_w (n, 3) (N m s, inertial)
+    of a sampled motor run, H_w = sum p_i (a_i + Q_i^T eta) (module docstring).
+
+    Parameters
+    ----------
+    model : sim.dynamics.model.SpacecraftModel
+        With ``wheels`` of model 'motor', coupling 'sampled', and ``mode_shapes``.
+    result : sim.dynamics.trajectory.SimulationResult
+        With ``wheel_states['momentum_abs']`` (n, n_w) (N m s).
+    """
+    coupling = rotor_coupling(model.wheels, model.mode_shapes)
+    p = np.asarray(result.wheel_states["momentum_abs"], dtype=float)
+    energy = np.sum(p**2, axis=1) / (2.0 * coupling.axial_inertia)
+    tilt = np.einsum("imk,nm->nik", coupling.q_maps, np.asarray(result.eta, dtype=float))
+    h_B = p @ coupling.axes_B + np.einsum("ni,nik->nk", p, tilt)
+    return energy, np.einsum("nab,nb->na", result.rotation_NB, h_B)
+
+
+def sampled_energy_flows(law, t, records) -> tuple[np.ndarray, np.ndarray]:
+    """Cumulative motor work and friction (+ brake) dissipation (n_t,) (J) of a sampled run.
+
+    Each torque component c (the motor torque u, the friction f + b) is linear in time within a
+    step (first-order hold, module docstring), from the law at the control sample whose torque
+    acts at each end (``records['law_time']``, ``'law_psi'``, ``'law_psi_dot'``). Its work on
+    the relative spin psi = (rotor angle) - (housing axial angle):
+
+    * on the rotor, the integral of c p / J_a dt: exact by Simpson's rule (c linear and p
+      quadratic in time: p(t_k + h/2) = p_k + h tau_k / 2 + h (tau_k+1 - tau_k) / 8), so the sum
+      over the components equals the change of sum p^2 / (2 J_a) to rounding;
+    * on the housing, minus the mean of the reaction torque's work at the two ends of the step,
+      1/2 (c_k dtheta_k^- + c_k+1 dtheta_k^+), with the housing's axial angle increments
+      (``records['housing_increments']``) computed with generalized-alpha's own increment
+      h (v_k + v_k+1) / 2: the work the integrator does with the reaction force (for a linear
+      structure its discrete energy balance is exactly this).
+
+    Parameters
+    ----------
+    law : sim.dynamics.motor_wheels.MotorWheelLaw
+    t : (n_t,) sample times (s).
+    records : dict of `SampledMotorLoop.records` ('momentum_abs', 'axial_torque',
+        'housing_increments', 'law_time', 'law_psi', 'law_psi_dot').
+    """
+    t = np.asarray(t, dtype=float)
+    tau = np.asarray(records["axial_torque"], dtype=float)
+    p = np.asarray(records["momentum_abs"], dtype=float)
+    increments = np.asarray(records["housing_increments"], dtype=float)
+    if increments.shape != (t.shape[0], 2, tau.shape[1]):
+        raise ValueError(f"records['housing_increments'] has shape {increments.shape}: expected "
+                         f"{(t.shape[0], 2, tau.shape[1])}")
+    j_a = law.axial_inertia
+    state = law.state(np.asarray(records["law_time"]), records["law_psi"], records["law_psi_dot"])
+    friction = np.asarray(state.friction_torque)
+    h = np.diff(t)[:, None]
+    p_mid = p[:-1] + 0.5 * h * tau[:-1] + 0.125 * h * (tau[1:] - tau[:-1])
+
+    def cumulative(c):
+        c_mid = 0.5 * (c[1:] + c[:-1])
+        rotor = h / 6.0 * (c[:-1] * p[:-1] + 4.0 * c_mid * p_mid + c[1:] * p[1:]) / j_a
+        housing = 0.5 * (c[:-1] * increments[:-1, 0] + c[1:] * increments[:-1, 1])
+        return np.concatenate([[0.0], np.cumsum(np.sum(rotor - housing, axis=1))])
+
+    return cumulative(tau + friction), cumulative(friction)

@@ -1,0 +1,157 @@
+"""Sampled motor wheels (sim.mbs.motor_sampled, sim.dynamics.motor_sampled) in Exudyn: physics checks.
+
+* Torque-free, the motors trading momentum between rotors and plate (wobbling frame, bending plate,
+  friction): total angular momentum (structure + rotors) conserved to 1e-6 at 10 ms steps, the
+  energy balance with motor work and friction dissipation closed to 1e-6 at 5 ms (1.2e-6 of the
+  exchanged energy at 10 ms, the same as the implicit model: the integrator's own error); both
+  errors fall at order 2 in the step; a drive sampled every 5 steps keeps both.
+* Against the implicit model (a spin coordinate per rotor, sim.mbs.motor_wheels: independent
+  equations, mass coupling instead of momenta): the same exchange gives the same trajectory to
+  the sampling's first-order delay.
+* Motors holding speed reproduce the gyrostat (C++ operator) in a spin-up.
+* A failed wheel spins down as its friction law says (closed forms).
+"""
+import dataclasses
+import warnings
+
+import numpy as np
+import pytest
+
+from gyroshape.sim.dynamics.energy import energy_and_momentum
+from gyroshape.sim.dynamics.motor_wheels import MotorParams, WheelFault, with_motor_law
+from gyroshape.sim.dynamics.wheel_commands import SpeedRamp, TorqueProfile
+from gyroshape.sim.dynamics.wheels import wheel_energy_and_momentum
+from gyroshape.sim.mbs.solver import simulate
+from gyroshape.sim.mbs.spacecraft import build_exudyn
+from gyroshape.sim.run.motor_telemetry import motor_telemetry
+from gyroshape.sim.run.scenario import example_scenario_path, load_scenario, with_overrides
+from gyroshape.sim.run.spinup import prepare_spinup
+
+pytestmark = pytest.mark.exudyn
+FAST_MOTOR = MotorParams(torque_limit=10.0, speed_limit=2000.0)
+EXCHANGE_MOTOR = MotorParams(torque_limit=10.0, speed_limit=2000.0, viscous_friction=1e-4, coulomb_friction=1e-3)
+
+
+@pytest.fixture(scope="module")
+def prepared():
+    scenario = with_overrides(load_scenario(example_scenario_path("quick")),
+                              {"wheels.layout": "2x4", "solver.t_end": 4.0})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # footprints over the hole / edge
+        return prepare_spinup(scenario)
+
+
+def _motor_wheels(wheels, motor, command, faults=(), coupling="sampled", sample_time=None):
+    return dataclasses.replace(with_motor_law(wheels, motor, command, faults), motor_coupling=coupling,
+                               sample_time=sample_time)
+
+
+def _exchange_run(prepared, step, coupling="sampled", sample_time=None):
+    wheels = prepared.wheels
+    rng = np.random.default_rng(1)
+    mw = _motor_wheels(wheels, EXCHANGE_MOTOR, TorqueProfile(0.05 * rng.standard_normal(wheels.n_wheels), period=4.0),
+                       coupling=coupling, sample_time=sample_time)
+    n_m = prepared.body.n_modes
+    model = prepared.spacecraft(wheels=mw, spin=None, control="none", initial_omega_B=np.array([0.01, 0.0, 2.0]),
+                                initial_eta=np.zeros(n_m), initial_eta_dot=np.zeros(n_m), quadratic_frame_torque=True)
+    raw = simulate(build_exudyn(model), 4.0, step)
+    em = energy_and_momentum(model.invariants, raw.position_N, raw.velocity_N, raw.rotation_NB, raw.omega_B,
+                             raw.eta, raw.eta_dot, model.gyricity)
+    e_w, h_w = wheel_energy_and_momentum(model, raw)
+    telemetry = motor_telemetry(mw, raw)
+    return dict(raw=raw, energy=em.total_energy + e_w, momentum=em.angular_momentum_N + h_w, h_w=h_w,
+                work=telemetry["motor_work"], dissipated=telemetry["friction_dissipation"])
+
+
+def _errors(run):
+    momentum, energy = run["momentum"], run["energy"]
+    dh = np.abs(momentum - momentum[0]).max() / np.abs(momentum).max()
+    change = energy - energy[0]
+    de = np.abs(change - run["work"] + run["dissipated"]).max() / max(np.abs(change).max(), np.abs(run["work"]).max())
+    return dh, de
+
+
+@pytest.fixture(scope="module")
+def exchange(prepared):
+    return {step: _exchange_run(prepared, step) for step in (0.01, 0.005)}
+
+
+def test_torque_free_exchange_conserves_momentum_and_closes_the_energy_balance(exchange):
+    errors = {}
+    for step, run in exchange.items():
+        assert np.abs(run["h_w"] - run["h_w"][0]).max() > 5e-4 * np.abs(run["momentum"][0]).max()  # real exchange
+        assert run["dissipated"][-1] > 0.05 * np.abs(run["work"]).max()                          # real friction
+        errors[step] = _errors(run)
+    assert errors[0.01][0] < 1e-6                 # momentum at 10 ms
+    assert errors[0.005][1] < 1e-6                # energy at 5 ms (10 ms: 1.2e-6, as the implicit model)
+    for k in range(2):  # order 2 in the step: halving it divides the error by ~4
+        assert errors[0.01][k] / errors[0.005][k] > 3.0
+
+
+def test_a_drive_sampled_every_five_steps_keeps_the_balances(prepared):
+    dh, de = _errors(_exchange_run(prepared, 0.005, sample_time=0.025))
+    assert dh < 1e-6 and de < 1e-6
+
+
+def test_sampled_converges_to_the_implicit_spin_coordinate_model(prepared, exchange):
+    """The sampled torque acts one step late: the difference falls at order 1 in the step."""
+    diffs = {}
+    for step in (0.005, 0.0025):
+        implicit = _exchange_run(prepared, step, coupling="implicit")["raw"]
+        sampled = exchange[step]["raw"] if step in exchange else _exchange_run(prepared, step)["raw"]
+        psi_dot = implicit.wheel_states["psi_dot"]
+        change = np.abs(psi_dot - psi_dot[0]).max()
+        assert change > 0.5                                 # the open-loop torques really change the speeds
+        diffs[step] = np.array([np.abs(sampled.wheel_states["psi_dot"] - psi_dot).max() / change,
+                                np.abs(sampled.omega_B - implicit.omega_B).max() / np.abs(implicit.omega_B).max(),
+                                np.abs(sampled.eta - implicit.eta).max() / np.abs(implicit.eta).max()])
+    assert np.all(diffs[0.005] < [1e-2, 1e-4, 1e-2])
+    assert np.all(diffs[0.005] / diffs[0.0025] > 1.6)        # order ~1
+
+
+def test_motors_holding_speed_reproduce_the_gyrostat(prepared):
+    wheels = prepared.wheels
+    j_a = wheels.properties.rotor_axial_inertia
+    mw = _motor_wheels(wheels, FAST_MOTOR, SpeedRamp.from_momenta(wheels.momenta, j_a))
+    runs = {}
+    for name, w in (("gyrostat", wheels), ("motor", mw)):
+        runs[name] = simulate(build_exudyn(prepared.spacecraft(wheels=w, quadratic_frame_torque=True)), 4.0, 0.01)
+    g, m = runs["gyrostat"], runs["motor"]
+    assert np.abs(g.eta).max() > 1e-3  # the wheels bend the plate
+    np.testing.assert_allclose(m.omega_B, g.omega_B, atol=1e-6 * np.abs(g.omega_B).max())
+    np.testing.assert_allclose(m.eta, g.eta, atol=1e-4 * np.abs(g.eta).max())
+    speeds = wheels.momenta / j_a
+    np.testing.assert_allclose(m.wheel_states["psi_dot"], np.broadcast_to(speeds, m.wheel_states["psi_dot"].shape),
+                               atol=1e-5 * np.abs(speeds).max())
+
+
+@pytest.mark.parametrize("friction", ["viscous", "coulomb"])
+def test_failed_wheel_spins_down_as_its_friction_law_says(prepared, friction):
+    """Motor off at t_f: J_a dpsi_dot/dt = -f(psi_dot) up to the housing's reaction rate (~J_a / I of
+    the spacecraft about the wheel axis, 0.5 %): viscous exponential, Coulomb linear (closed forms)."""
+    wheels = prepared.wheels
+    j_a = wheels.properties.rotor_axial_inertia
+    k = int(np.argmax(np.abs(wheels.momenta)))
+    if friction == "viscous":
+        motor = MotorParams(torque_limit=100.0, speed_limit=2000.0, viscous_friction=j_a / 2.0)  # tau = 2 s
+    else:
+        motor = MotorParams(torque_limit=100.0, speed_limit=2000.0, coulomb_friction=20.0 * j_a)  # 20 rad/s^2
+    speeds = wheels.momenta / j_a
+    t_f = 0.5
+    mw = _motor_wheels(wheels, motor, SpeedRamp(final_speeds=speeds), (WheelFault(k, t_f, "motor-off"),))
+    model = prepared.spacecraft(wheels=mw, spin=None, control="none", initial_omega_B=np.zeros(3),
+                                initial_eta=np.zeros(prepared.body.n_modes),
+                                initial_eta_dot=np.zeros(prepared.body.n_modes), quadratic_frame_torque=True)
+    raw = simulate(build_exudyn(model), 4.0, 0.01)
+    t = raw.time
+    after = t >= t_f
+    s0 = speeds[k]
+    if friction == "viscous":
+        expected = s0 * np.exp(-(t[after] - t_f) / 2.0)
+    else:
+        expected = s0 - np.sign(s0) * 20.0 * (t[after] - t_f)
+    rate = raw.wheel_states["psi_dot"][after, k]
+    assert abs(rate[-1] - s0) > 0.1 * abs(s0)                          # it really spins down
+    np.testing.assert_allclose(rate, expected, atol=1e-2 * abs(s0 - expected[-1]))
+    others = np.delete(raw.wheel_states["psi_dot"], k, axis=1)
+    np.testing.assert_allclose(others, np.broadcast_to(np.delete(speeds, k), others.shape), atol=1e-3 * abs(s0))
