@@ -89,6 +89,24 @@ class SampledRotorOperators:
         object.__setattr__(self, "_w", np.ascontiguousarray(w))
         object.__setattr__(self, "_wt", np.ascontiguousarray(w.T))
         object.__setattr__(self, "_upper", upper)
+        n_c = 6 + n_m
+        # -skew(h) added to the frame block: entries (3,4) +h_z, (3,5) -h_y, (4,5) +h_x and their negatives
+        rows = np.array([3, 3, 4, 4, 5, 5])
+        cols = np.array([4, 5, 5, 3, 3, 4])
+        object.__setattr__(self, "_skew_index", rows * n_c + cols)
+        object.__setattr__(self, "_skew_sign", np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0]))
+        object.__setattr__(self, "_skew_source", np.array([2, 1, 0, 2, 1, 0]))
+        # the housing axial rates g = W_g outer([1, eta], [omega, eta_dot]): per wheel the blocks
+        # [[a_i, P_i^T a_i], [Q_i, S_i / 2]] (one outer product and one product per call)
+        w_g = np.zeros((n_w, 1 + n_m, 3 + n_m))
+        w_g[:, 0, :3] = c.axes_B
+        w_g[:, 0, 3:] = c.axis_modal
+        w_g[:, 1:, :3] = c.q_maps
+        w_g[:, 1:, 3:] = 0.5 * c.s_maps
+        object.__setattr__(self, "_w_g", np.ascontiguousarray(w_g.reshape(n_w, -1)))
+        object.__setattr__(self, "_left", np.ones(1 + n_m))
+        object.__setattr__(self, "_right", np.empty(3 + n_m))
+        object.__setattr__(self, "_outer", np.empty((1 + n_m, 3 + n_m)))
         # D (without the eta part of H_w), K and f0 are linear in the sums: each entry is +-1 or +-1/2
         # times one sum. The scatter maps are read off the reference construction, one column at a time.
         n_s = w.shape[1]
@@ -172,13 +190,8 @@ class SampledRotorOperators:
         d = np.zeros(n * n)
         d[rows] = values * sums[cols]
         d = d.reshape(n, n)
-        hx, hy, hz = d[3:6, 6:] @ eta                               # the eta part of H_w: Q_p^T eta
-        d[3, 4] += hz
-        d[3, 5] -= hy
-        d[4, 5] += hx
-        d[4, 3] -= hz
-        d[5, 3] += hy
-        d[5, 4] -= hx
+        h_eta = d[3:6, 6:] @ eta                                    # the eta part of H_w: Q_p^T eta
+        d.flat[self._skew_index] += self._skew_sign * h_eta[self._skew_source]   # -skew(h_eta)
         return d
 
     def torque_matrices_from_sums(self, sums) -> tuple[np.ndarray, np.ndarray]:
@@ -190,26 +203,22 @@ class SampledRotorOperators:
         return kf[:n * n].reshape(n, n), kf[n * n:]
 
     def housing_axial_rates(self, omega_B, eta, eta_dot) -> np.ndarray:
-        """g_i (n_w,) (rad/s) at one state: a_i . omega + (P_i^T a_i) . eta_dot + eta^T Q_i omega + 1/2 eta^T S_i eta_dot."""
-        n_m = self.n_modes
-        c1, c2 = 3, 3 + 3 * n_m
-        eta, eta_dot = np.asarray(eta, dtype=float), np.asarray(eta_dot, dtype=float)
-        x = np.empty(self._w.shape[1])
-        x[:c1] = omega_B
-        np.multiply.outer(eta, omega_B, out=x[c1:c2].reshape(n_m, 3))
-        cross = np.multiply.outer(eta, eta_dot)
-        x[c2:-n_m] = 0.5 * (cross - cross.T)[self._upper]          # 1/2 eta^T S eta_dot, S skew
-        x[-n_m:] = eta_dot
-        return self._w @ x
+        """g_i (n_w,) (rad/s) at one state: a_i . omega + (P_i^T a_i) . eta_dot + eta^T Q_i omega + 1/2 eta^T S_i eta_dot.
+
+        Reuses work arrays (not thread-safe)."""
+        left, right = self._left, self._right
+        left[1:] = eta
+        right[:3] = omega_B
+        right[3:] = eta_dot
+        np.multiply.outer(left, right, out=self._outer)
+        return self._w_g @ self._outer.ravel()
 
     def housing_axial_rates_series(self, omega_B, eta, eta_dot) -> np.ndarray:
         """g (n, n_w) (rad/s) for state series omega_B (n, 3), eta and eta_dot (n, n_m)."""
         omega_B, eta, eta_dot = (np.asarray(x, dtype=float) for x in (omega_B, eta, eta_dot))
-        n_m = self.n_modes
-        cross = np.einsum("tm,tn->tmn", eta, eta_dot)
-        x = np.hstack([omega_B, np.einsum("tm,tk->tmk", eta, omega_B).reshape(-1, 3 * n_m),
-                       0.5 * (cross - np.swapaxes(cross, 1, 2))[:, self._upper[0], self._upper[1]], eta_dot])
-        return x @ self._w.T
+        left = np.hstack([np.ones((eta.shape[0], 1)), eta])
+        right = np.hstack([omega_B, eta_dot])
+        return np.einsum("tm,tk->tmk", left, right).reshape(eta.shape[0], -1) @ self._w_g.T
 
     def relative_speeds(self, momenta, omega_B, eta, eta_dot) -> np.ndarray:
         """psi_dot_i = p_i / J_a - g_i (n_w,) (rad/s) at one state."""
@@ -260,6 +269,9 @@ class SampledMotorLoop:
     -----
     The speed loop's integral uses the relative spin angle integrated by the trapezoidal rule
     over the control samples (a digital integrator); the recorded angle psi integrates every step.
+    With ``law.motor.anti_windup`` the integrated angle of a wheel whose motor saturated at the
+    previous sample advances with the commanded speed instead (conditional integration: the
+    integral term theta_c - psi holds its value while the torque or speed limit binds).
     """
 
     def __init__(self, operators: SampledRotorOperators, law, step: float, sample_steps: int = 1) -> None:
@@ -271,6 +283,9 @@ class SampledMotorLoop:
         self.law = law
         self.step = float(step)
         self.sample_steps = sample_steps
+        # anti-windup needs a speed loop (an open-loop torque profile has no integral)
+        self.anti_windup = (bool(getattr(getattr(law, "motor", None), "anti_windup", False))
+                            and bool(getattr(law, "has_speed_command", False)))
         self._times: list = []
         self._momenta: list = []
         self._source: list = []          # per step: the control sample whose torque acts at it
@@ -287,10 +302,19 @@ class SampledMotorLoop:
         psi_dot = ops.relative_speeds(p, omega_B, eta, eta_dot)
         if self._samples:
             t0, psi0, psi_dot0, _ = self._samples[-1]
-            psi = psi0 + (0.5 * (t - t0)) * (psi_dot0 + psi_dot)
+            rate = 0.5 * (psi_dot0 + psi_dot)
+            if self.anti_windup and self._hold.any():   # saturated: the integral holds its value
+                rate = np.where(self._hold, self._commanded, rate)
+            psi = psi0 + (t - t0) * rate
         else:
             psi = np.zeros_like(psi_dot)
-        tau = np.asarray(self.law.axial_torque_value(t, psi, psi_dot), dtype=float)
+        if self.anti_windup:
+            tau, saturated, commanded = self.law.axial_torque_sample(t, psi, psi_dot)
+            self._hold = saturated
+            self._commanded = commanded
+        else:
+            tau = self.law.axial_torque_value(t, psi, psi_dot)
+        tau = np.asarray(tau, dtype=float)
         self._samples.append((t, psi, psi_dot, tau))
         self._tau_sums = ops._wt @ tau
         return tau

@@ -26,7 +26,10 @@ def motor_params_from_section(section) -> MotorParams:
     """`MotorParams` of a sim.run.scenario.WheelsSection (module docstring)."""
     base = MotorParams() if section.motor_preset is None else wheel_preset(section.motor_preset).motor
     changes = {name: getattr(section, name) for name in _OVERRIDES if getattr(section, name) is not None}
-    return replace(base, **changes)
+    params = replace(base, **changes)
+    if section.motor_coupling == "sampled":   # anti-windup: on unless switched off (sampled drives only)
+        params = replace(params, anti_windup=section.anti_windup is not False)
+    return params
 
 
 def motor_wheels_from_section(wheels, section):

@@ -103,6 +103,10 @@ class MotorParams:
         Speed-loop bandwidth w_b (rad/s), > 0.
     seize_time : float
         Time constant of the seizure brake (s), > 0.
+    anti_windup : bool
+        Clamp the speed loop's integral while the motor saturates (conditional integration: the
+        integrated angle follows the command instead of the wheel). Sampled drives only
+        (sim.dynamics.motor_sampled); the implicit model's integral is theta_c - psi without state.
     """
 
     torque_limit: float = 0.2
@@ -113,8 +117,11 @@ class MotorParams:
     coulomb_speed_scale: float = DEFAULT_COULOMB_SPEED_SCALE
     loop_bandwidth: float = DEFAULT_LOOP_BANDWIDTH
     seize_time: float = DEFAULT_SEIZE_TIME
+    anti_windup: bool = False
 
     def __post_init__(self) -> None:
+        if not isinstance(self.anti_windup, bool):
+            raise ValueError(f"anti_windup = {self.anti_windup!r} is invalid: valid values are True, False")
         _number("torque_limit", self.torque_limit, "N m", strict=True)
         _number("speed_limit", self.speed_limit, "rad/s", strict=True)
         _number("power_limit", self.power_limit, "W", strict=True, allow_inf=True)
@@ -132,6 +139,13 @@ class MotorParams:
         f = self.viscous_friction * w + self.coulomb_friction * th
         df = self.viscous_friction + self.coulomb_friction / self.coulomb_speed_scale * (1.0 - th**2)
         return f, df
+
+    def friction_value(self, rate) -> np.ndarray:
+        """Friction torque f(w) (N m) only (`friction` without the derivative; fast path)."""
+        f = self.viscous_friction * rate
+        if self.coulomb_friction:
+            f = f + self.coulomb_friction * np.tanh(rate / self.coulomb_speed_scale)
+        return f
 
 
 @dataclass(frozen=True)
@@ -273,6 +287,9 @@ class MotorWheelLaw:
         object.__setattr__(self, "_ramp_step", None if ramp is None else _ro(ramp.final_speeds - ramp.initial_speeds))
         object.__setattr__(self, "_fault_time", _ro(t_f))
         object.__setattr__(self, "_fault_kind", _ro(kind))
+        w_b = self.motor.loop_bandwidth
+        object.__setattr__(self, "_gains", (2.0 * w_b * self.axial_inertia, w_b * w_b * self.axial_inertia))
+        object.__setattr__(self, "_no_command", _ro(np.full(self.command.n_wheels, np.nan)))
 
     @property
     def n_wheels(self) -> int:
@@ -356,6 +373,39 @@ class MotorWheelLaw:
         return dict(u=u, f=f, du_rate=du_rate, du_angle=du_angle, df=df, limit=limit, commanded=commanded,
                     saturated=saturated, failed=active & (kind >= 0))
 
+    def _fast_command(self, t: float, psi, w):
+        """The unclipped motor torque u_c (n,) (N m) and the commanded speed (n,) (rad/s; None for
+        a torque profile) on the fast path (no fault active, no wheel in the speed-limit band)."""
+        kp, ki = self._gains
+        if self._ramp is not None:
+            c = self._ramp
+            f, df, integral = c.scalar_fraction(t)
+            s = c.initial_speeds + f * self._ramp_step
+            theta = t * c.initial_speeds + integral * self._ramp_step
+            u = (self.axial_inertia * df) * self._ramp_step + kp * (s - w) + ki * (theta - psi)
+        elif self._schedule is not None:
+            s, ds, theta = self._schedule.scalar_state(t)
+            u = self.axial_inertia * ds + kp * (s - w) + ki * (theta - psi)
+        else:
+            return self.command.torque(t), None
+        if self._has_friction:
+            u = u + self.motor.friction_value(s)
+        return u, s
+
+    def _fast_path(self, t: float, w) -> bool:
+        return not (t >= self._first_fault or abs(w).max() > self._fade_start)
+
+    @property
+    def has_speed_command(self) -> bool:
+        """True if the motors follow a speed command (speed loop), False for an open-loop torque profile."""
+        return self._ramp is not None or self._schedule is not None
+
+    def _limit(self, w):
+        mp = self.motor
+        if mp.power_limit < math.inf:
+            return np.minimum(mp.torque_limit, mp.power_limit / np.maximum(np.abs(w), 1e-300))
+        return mp.torque_limit
+
     def axial_torque_value(self, t: float, psi, psi_dot) -> np.ndarray:
         """tau = u - f - b (n,) (N m) at one time t (s): the force function's fast path.
 
@@ -363,34 +413,30 @@ class MotorWheelLaw:
         wheel is within the speed-limit band.
         """
         w = psi_dot
-        mp = self.motor
-        if t >= self._first_fault or float(np.max(np.abs(w))) > self._fade_start:
+        if not self._fast_path(t, w):
             return self.axial_torque(t, psi, psi_dot)[0]
-        if self._ramp is not None:
-            c = self._ramp
-            f, df, integral = c.scalar_fraction(t)
-            s = c.initial_speeds + f * self._ramp_step
-            theta = t * c.initial_speeds + integral * self._ramp_step
-            kp, ki = self.gains
-            u = (self.axial_inertia * df) * self._ramp_step + kp * (s - w) + ki * (theta - psi)
-            if self._has_friction:
-                u = u + self.motor.friction(s)[0]
-        elif self._schedule is not None:
-            s, ds, theta = self._schedule.scalar_state(t)
-            kp, ki = self.gains
-            u = self.axial_inertia * ds + kp * (s - w) + ki * (theta - psi)
-            if self._has_friction:
-                u = u + self.motor.friction(s)[0]
-        else:
-            u = self.command.torque(t)
-        if mp.power_limit < math.inf:
-            limit = np.minimum(mp.torque_limit, mp.power_limit / np.maximum(np.abs(w), 1e-300))
-            u = np.clip(u, -limit, limit)
-        else:
-            u = np.clip(u, -mp.torque_limit, mp.torque_limit)
+        u, _ = self._fast_command(t, psi, w)
+        limit = self._limit(w)
+        u = np.minimum(np.maximum(u, -limit), limit)
         if self._has_friction:
-            u = u - self.motor.friction(w)[0]
+            u = u - self.motor.friction_value(w)
         return u
+
+    def axial_torque_sample(self, t: float, psi, psi_dot):
+        """(tau (n,) (N m), saturated (n,) bool, commanded speed (n,) (rad/s, NaN for a torque
+        profile)) at one time t (s): `axial_torque_value` with the flags of `state`, for a sampled
+        drive (anti-windup)."""
+        w = psi_dot
+        if not self._fast_path(t, w):
+            e = self._evaluate(t, psi, psi_dot)
+            return e["u"] - e["f"], e["saturated"], e["commanded"]
+        u, s = self._fast_command(t, psi, w)
+        limit = self._limit(w)
+        clipped = np.minimum(np.maximum(u, -limit), limit)
+        saturated = clipped != u
+        if self._has_friction:
+            clipped = clipped - self.motor.friction_value(w)
+        return clipped, saturated, (self._no_command if s is None else s)
 
     def axial_torque(self, t: float, psi, psi_dot):
         """tau = u - f - b (n,) (N m) and its derivatives d tau / d psi_dot (N m s), d tau / d psi (N m).

@@ -14,7 +14,6 @@ physics in sim.dynamics.motor_sampled).
 """
 from __future__ import annotations
 
-import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
@@ -44,9 +43,8 @@ def add_sampled_motor_items(mbs, model, body, node_frame) -> dict:
     node_modal = mbs.GetObject(body)["nodeNumbers"][1]
     n = 6 + ops.n_modes
     obj = mbs.AddObject(eii.ObjectGenericODE2(
-        nodeNumbers=[node_frame, node_modal], massMatrix=np.zeros((n, n)), dampingMatrix=np.zeros((n, n)),
+        nodeNumbers=[node_frame, node_modal], dampingMatrix=np.zeros((n, n)),
         stiffnessMatrix=np.zeros((n, n)), forceVector=np.zeros(n), visualization=eii.VObjectGenericODE2(show=False)))
-    ovt = exu.OutputVariableType
     sampler = getattr(law.command, "sampler", None)   # a controller writing the command (SpeedSchedule)
     state: dict = {}
 
@@ -59,33 +57,33 @@ def add_sampled_motor_items(mbs, model, body, node_frame) -> dict:
 
     def configure(step: float, n_steps: int) -> None:  # noqa: ARG001 (the records grow per step)
         loop = SampledMotorLoop(ops, law, step, sample_steps(model.wheels, step))
+        # global ODE2 indices (after Assemble): omega = frame velocities 3..5, eta = modal coordinates
+        frame0, modal0 = mbs.GetNodeODE2Index(node_frame), mbs.GetNodeODE2Index(node_modal)
+        state["omega"] = np.arange(frame0 + 3, frame0 + 6)
+        state["eta"] = np.arange(modal0, modal0 + ops.n_modes)
         initial, first = loop.start(0.0, model.initial_omega_B, model.initial_eta, model.initial_eta_dot,
                                     law.initial_speeds())
         write(initial)
         state.update(loop=loop, pending=first)
 
-    def pre_step(mbs_, t):  # noqa: ARG001 (Exudyn signature): the first step's matrices, once
-        if "loop" not in state:
-            raise RuntimeError("sampled motor wheels: configure(step, n_steps) was not called before solving")
-        if state["pending"] is not None:
-            write(state["pending"])
-            state["pending"] = None
-        return True
-
     def post_step(mbs_, t):  # after every converged step: controller, rotors, next step's matrices
-        loop = state["loop"]
-        if t <= loop.last_time:   # Exudyn also calls it once at the initial time
+        loop = state.get("loop")
+        if loop is None:
+            raise RuntimeError("sampled motor wheels: configure(step, n_steps) was not called before solving")
+        if t <= loop.last_time:   # Exudyn calls it once at the initial time, after the initial accelerations
+            if state["pending"] is not None:   # the first step's matrices
+                write(state["pending"])
+                state["pending"] = None
             return True
-        eta = np.asarray(mbs_.GetNodeOutput(node_modal, ovt.Coordinates))
+        data = mbs_.systemData
+        eta = data.GetODE2Coordinates()[state["eta"]]
         if sampler is not None:
             sampler(t, eta)
-        omega = np.asarray(mbs_.GetNodeOutput(node_frame, ovt.AngularVelocityLocal))
-        eta_dot = np.asarray(mbs_.GetNodeOutput(node_modal, ovt.Coordinates_t))
-        write(loop.advance(t, omega, eta, eta_dot))
+        velocities = data.GetODE2Coordinates_t()
+        write(loop.advance(t, velocities[state["omega"]], eta, velocities[state["eta"]]))
         return True
 
-    mbs.SetPreStepUserFunction(pre_step)
     mbs.SetPostStepUserFunction(post_step)
     return {"coupling_object": obj, "configure": configure,
             "wheel_records": lambda omega_B, eta, eta_dot: state["loop"].records(omega_B, eta, eta_dot),
-            "callbacks": [pre_step, post_step, configure]}
+            "callbacks": [post_step, configure]}

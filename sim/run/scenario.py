@@ -28,7 +28,8 @@ Schema (SI units; defaults in brackets)::
                 model 'motor' (rotors driven by a motor, sim.dynamics.motor_wheels): motor_coupling
                 ['sampled'] ('sampled': rotors as axial momenta, motor law sampled once per step,
                 sim.dynamics.motor_sampled; 'implicit': a spin coordinate per rotor), sample_time [- s]
-                (the sampled drive's period, a multiple of solver.step; unset: every step), motor_preset [-] ('honeywell-hr12' | '-hr14' | '-hr16'; else MotorParams defaults),
+                (the sampled drive's period, a multiple of solver.step; unset: every step), anti_windup
+                [- bool] (clamp the speed loop's integral while saturated; unset: on for 'sampled'), motor_preset [-] ('honeywell-hr12' | '-hr14' | '-hr16'; else MotorParams defaults),
                 torque_limit [- N m], speed_limit [- rad/s], power_limit [- W], viscous_friction
                 [- N m s/rad], coulomb_friction [- N m], loop_bandwidth [- rad/s] (override the preset),
                 ramp_time [0 s] (speed command from 0 to the stored momenta / J_a, smooth; 0: held from
@@ -446,6 +447,8 @@ class WheelsSection(_Section):
     motor_coupling: str = _key("sampled", "str", "", "motor wheels: rotors as momenta with the motor law sampled "
                                "once per step ('sampled', fast) or spin coordinates ('implicit')",
                                choices=("sampled", "implicit"))
+    anti_windup: bool | None = _key(None, "bool", "", "clamp the speed loop's integral while the motor saturates "
+                                    "(sampled drives; None: on for 'sampled', off for 'implicit')", optional=True)
     sample_time: float | None = _key(None, "float", "s", "motor drive sample period (coupling 'sampled'; a whole "
                                      "multiple of solver.step; None: every step)", optional=True, **_POSITIVE)
     ramp_time: float = _key(0.0, "float", "s", "speed command ramp from 0 to the stored momenta (0: held)",
@@ -466,7 +469,7 @@ class WheelsSection(_Section):
                     raise ValueError(f"wheels.{name} = {getattr(self, name)!r} is given but wheels.model = "
                                      f"{self.model!r}: the motor keys need wheels.model = 'motor'")
             for name, default in (("ramp_time", 0.0), ("ramp_start", 0.0), ("faults", ()), ("start_curvature", None),
-                                  ("motor_coupling", "sampled"), ("sample_time", None)):
+                                  ("motor_coupling", "sampled"), ("sample_time", None), ("anti_windup", None)):
                 if getattr(self, name) != default:
                     raise ValueError(f"wheels.{name} = {getattr(self, name)!r} is given but wheels.model = "
                                      f"{self.model!r}: it needs wheels.model = 'motor'")
@@ -640,6 +643,10 @@ class Scenario:
                              "wheels realise a gyricity field, choose method 'consistent' or 'paper'")
         if self.control.feedback:
             self._check_feedback()
+        if self.wheels.anti_windup and self.wheels.motor_coupling != "sampled":
+            raise ValueError(f"wheels.anti_windup = true is invalid with wheels.motor_coupling = "
+                             f"{self.wheels.motor_coupling!r}: the implicit model's speed loop has no integrator "
+                             "state (valid: motor_coupling = 'sampled')")
         sample_time = self.wheels.sample_time
         if sample_time is not None:
             ratio = sample_time / self.solver.step

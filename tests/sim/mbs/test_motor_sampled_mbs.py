@@ -155,3 +155,33 @@ def test_failed_wheel_spins_down_as_its_friction_law_says(prepared, friction):
     np.testing.assert_allclose(rate, expected, atol=1e-2 * abs(s0 - expected[-1]))
     others = np.delete(raw.wheel_states["psi_dot"], k, axis=1)
     np.testing.assert_allclose(others, np.broadcast_to(np.delete(speeds, k), others.shape), atol=1e-3 * abs(s0))
+
+
+@pytest.mark.parametrize("anti_windup", [True, False])
+def test_a_saturated_speed_ramp_follows_the_torque_limit_and_anti_windup_stops_the_overshoot(prepared, anti_windup):
+    """A 0.2 s ramp the motors cannot follow: while saturated each wheel accelerates at u_max / J_a
+    (closed form, up to the housing's reaction); after it, the clamped integral (anti-windup) ends
+    within 2 % of the command, the wound-up one overshoots by more than 10 %."""
+    wheels = prepared.wheels
+    j_a = wheels.properties.rotor_axial_inertia
+    speeds = wheels.momenta / j_a
+    s_max = float(np.abs(speeds).max())
+    motor = MotorParams(torque_limit=j_a * s_max / 1.5, speed_limit=2000.0, anti_windup=anti_windup)  # 1.5 s at u_max
+    mw = _motor_wheels(wheels, motor, SpeedRamp(final_speeds=speeds, ramp_time=0.2))
+    n_m = prepared.body.n_modes
+    model = prepared.spacecraft(wheels=mw, spin=None, control="none", initial_omega_B=np.zeros(3),
+                                initial_eta=np.zeros(n_m), initial_eta_dot=np.zeros(n_m))
+    raw = simulate(build_exudyn(model), 4.0, 0.01)
+    t, rate = raw.time, raw.wheel_states["psi_dot"]
+    k = int(np.argmax(np.abs(speeds)))
+    ramp_up = (t > 0.3) & (t < 1.3)                       # saturated: |psi_dot| = u_max t / J_a (one step late)
+    expected = np.sign(speeds[k]) * motor.torque_limit / j_a * np.clip(t - 0.01, 0.0, None)
+    np.testing.assert_allclose(rate[ramp_up, k], expected[ramp_up], atol=1e-2 * s_max)
+    overshoot = np.max((rate[:, k] - speeds[k]) * np.sign(speeds[k])) / abs(speeds[k])
+    telemetry = motor_telemetry(mw, raw)["fields"]
+    assert telemetry["wheel_saturated"][ramp_up, k].all()
+    assert np.all(np.abs(telemetry["wheel_motor_torque"]) <= motor.torque_limit * (1 + 1e-12))
+    if anti_windup:
+        assert overshoot < 0.02
+    else:
+        assert overshoot > 0.1
