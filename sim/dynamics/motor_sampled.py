@@ -23,9 +23,13 @@ constant C++ matrices within a step. The relative spin (the speed output) follow
 psi_dot_i = p_i / J_a - g_i (`relative_speeds`).
 
 Sampling (the deviation, stated): the motor law tau_i = u_i - f_i - b_i (speed loop, limits,
-friction, faults) is evaluated once per integrator step, from the converged state at t_k, and
-acts from t_{k+1} on (one step of computation delay, as a digital wheel drive), linear in between
-(first-order hold). Generalized-alpha at spectral radius 1 integrates forces by the trapezoidal
+friction, faults) is evaluated at the drive's sample times (every ``sample_steps`` integrator
+steps: ``wheels.sample_time``, default `DEFAULT_DRIVE_PERIOD` = 20 ms, a 50 Hz digital drive),
+from the converged state at t_k, and acts from t_{k+1} on (one integrator step of computation
+delay), linear over that step (first-order hold) and constant until the next sample. The drive
+period is a physical parameter: as the integrator step shrinks the run converges to the
+sampled-data system, not to the continuous motor law (`sim.dynamics.rotor_coupling`, the
+'implicit' coupling, is that limit; the difference is first order in the sample time). Generalized-alpha at spectral radius 1 integrates forces by the trapezoidal
 rule, so the rotors' momenta are advanced by the same rule,
 
     p_{k+1} = p_k + (h / 2) (tau(t_k) + tau(t_{k+1})),
@@ -33,7 +37,8 @@ rule, so the rotors' momenta are advanced by the same rule,
 and the impulse the structure receives equals the rotors' change in every step: the total
 angular momentum balance closes to the solver's tolerance. Friction is sampled likewise: keep
 the step well below the friction and brake time constants (J_a / c_v, seize_time) and the loop's
-1 / bandwidth (stable for h * bandwidth << 1; default 5 rad/s at 10 ms: 0.05).
+1 / bandwidth (stable for T * bandwidth << 1; default 5 rad/s at 20 ms: 0.1), and, for a wheel
+crossing zero speed under Coulomb friction, T c_c / (J_a w_s) < 2 (w_s the tanh speed scale).
 
 Second-order term: the frame torque H_w x omega uses the modal coordinates of the step's end,
 predicted as eta_k + h eta_dot_k (it is workless for any H_w; the prediction affects only the
@@ -45,6 +50,7 @@ integral of sum tau_i psi_dot_i dt (trapezoidal rule on the samples, `sampled_en
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -59,7 +65,7 @@ def _scatter(columns: np.ndarray):
     return rows, cols, columns[rows, cols]
 
 
-__all__ = ["MOTOR_COUPLINGS", "SampledRotorOperators", "SampledMotorLoop", "sample_steps", "sampled_operators",
+__all__ = ["MOTOR_COUPLINGS", "DEFAULT_DRIVE_PERIOD", "SampledRotorOperators", "SampledMotorLoop", "sample_steps", "sampled_operators",
            "sampled_energy_and_momentum", "sampled_energy_flows"]
 
 #: wheels.motor_coupling: 'sampled' (this module, fast) or 'implicit' (spin coordinates, sim.dynamics.rotor_coupling)
@@ -225,14 +231,19 @@ class SampledRotorOperators:
         return np.asarray(momenta, dtype=float) / self.axial_inertia - self.housing_axial_rates(omega_B, eta, eta_dot)
 
 
-def sample_steps(wheels, step: float) -> int:
-    """Integrator steps per control sample: the wheels' ``sample_time`` over ``step`` (s); 1 if unset.
+#: default drive sample period (s): a 50 Hz digital wheel drive (60x the default 5 rad/s loop bandwidth)
+DEFAULT_DRIVE_PERIOD = 0.02
 
-    A sample time that is not a whole multiple of the step (to 1e-9) is rejected.
+
+def sample_steps(wheels, step: float) -> int:
+    """Integrator steps per control sample: the wheels' ``sample_time`` over ``step`` (s).
+
+    ``sample_time`` None: `DEFAULT_DRIVE_PERIOD` rounded up to whole steps (every step if the step
+    is longer). A given sample time that is not a whole multiple of the step (to 1e-9) is rejected.
     """
     sample_time = getattr(wheels, "sample_time", None)
     if sample_time is None:
-        return 1
+        return max(1, math.ceil(DEFAULT_DRIVE_PERIOD / step - 1e-9))
     ratio = sample_time / step
     n = int(round(ratio))
     if n < 1 or abs(ratio - n) > 1e-9 * max(1.0, ratio):
