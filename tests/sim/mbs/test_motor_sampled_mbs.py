@@ -188,3 +188,25 @@ def test_a_saturated_speed_ramp_follows_the_torque_limit_and_anti_windup_stops_t
         assert overshoot < 0.03
     else:
         assert overshoot > 0.1
+
+
+def test_the_energy_residual_is_the_trapezoidal_work_of_the_time_varying_gyroscopic_matrix(prepared, exchange):
+    """The rotors' momenta change the workless gyroscopic matrix D(p) every step; generalized-alpha
+    (trapezoidal at spectral radius 1) then does the spurious work h/4 v_k+1 . (D_k - D_k+1) v_k
+    per step. Summed, it IS the energy balance's residual (to 2 % of it): no motor work is missing."""
+    from gyroshape.sim.dynamics.motor_sampled import sampled_operators
+
+    ops = sampled_operators(prepared.wheels, prepared.body.mode_shapes)
+    run = exchange[0.01]
+    raw = run["raw"]
+    states = raw.wheel_states
+    n = raw.time.shape[0]
+    v = np.hstack([np.zeros((n, 3)), raw.omega_B, raw.eta_dot])
+    d = np.array([ops.step_matrices(states["momentum_abs"][k], states["axial_torque"][k], raw.eta[k])[0]
+                  for k in range(n)])
+    spurious = 0.25 * np.diff(raw.time) * np.einsum("ka,kab,kb->k", v[1:], d[:-1] - d[1:], v[:-1])
+    spurious = np.concatenate([[0.0], np.cumsum(spurious)])
+    change = run["energy"] - run["energy"][0]
+    residual = change - run["work"] + run["dissipated"]
+    assert np.abs(residual).max() > 1e-7 * np.abs(change).max()           # there is a residual to explain
+    np.testing.assert_allclose(residual, -spurious, atol=0.02 * np.abs(residual).max())
