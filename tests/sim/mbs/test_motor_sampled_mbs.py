@@ -11,24 +11,22 @@ Drives at the default 20 ms sample period unless stated.
   sim.mbs.motor_wheels: independent equations, mass coupling instead of momenta): the same
   exchange converges to the same trajectory at order 1 in the step (the one-step delay).
 * Motors holding speed reproduce the gyrostat (C++ operator) in a spin-up.
-* A failed wheel spins down as its friction law says (closed forms).
+* (The failed-wheel spin-down closed forms: tests/sim/mbs/test_motor_wheels_mbs.py, both couplings.)
 * A saturated speed ramp follows the torque limit; anti-windup stops the overshoot after it.
 """
 import dataclasses
-import warnings
 
 import numpy as np
 import pytest
+from support.wheel_runs import prepared_quick_wheels
 
 from gyroshape.sim.dynamics.energy import energy_and_momentum
-from gyroshape.sim.dynamics.motor_wheels import MotorParams, WheelFault, with_motor_law
+from gyroshape.sim.dynamics.motor_wheels import MotorParams, with_motor_law
 from gyroshape.sim.dynamics.wheel_commands import SpeedRamp, TorqueProfile
 from gyroshape.sim.dynamics.wheels import wheel_energy_and_momentum
 from gyroshape.sim.mbs.solver import simulate
 from gyroshape.sim.mbs.spacecraft import build_exudyn
 from gyroshape.sim.run.motor_telemetry import motor_telemetry
-from gyroshape.sim.run.scenario import example_scenario_path, load_scenario, with_overrides
-from gyroshape.sim.run.spinup import prepare_spinup
 
 pytestmark = pytest.mark.exudyn
 FAST_MOTOR = MotorParams(torque_limit=10.0, speed_limit=2000.0)
@@ -37,11 +35,7 @@ EXCHANGE_MOTOR = MotorParams(torque_limit=10.0, speed_limit=2000.0, viscous_fric
 
 @pytest.fixture(scope="module")
 def prepared():
-    scenario = with_overrides(load_scenario(example_scenario_path("quick")),
-                              {"wheels.layout": "2x4", "solver.t_end": 4.0})
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # footprints over the hole / edge
-        return prepare_spinup(scenario)
+    return prepared_quick_wheels()
 
 
 def _motor_wheels(wheels, motor, command, faults=(), coupling="sampled", sample_time=None):
@@ -126,38 +120,6 @@ def test_motors_holding_speed_reproduce_the_gyrostat(prepared):
     speeds = wheels.momenta / j_a
     np.testing.assert_allclose(m.wheel_states["psi_dot"], np.broadcast_to(speeds, m.wheel_states["psi_dot"].shape),
                                atol=1e-5 * np.abs(speeds).max())
-
-
-@pytest.mark.parametrize("friction", ["viscous", "coulomb"])
-def test_failed_wheel_spins_down_as_its_friction_law_says(prepared, friction):
-    """Motor off at t_f: J_a dpsi_dot/dt = -f(psi_dot) up to the housing's reaction rate (~J_a / I of
-    the spacecraft about the wheel axis, 0.5 %): viscous exponential, Coulomb linear (closed forms)."""
-    wheels = prepared.wheels
-    j_a = wheels.properties.rotor_axial_inertia
-    k = int(np.argmax(np.abs(wheels.momenta)))
-    if friction == "viscous":
-        motor = MotorParams(torque_limit=100.0, speed_limit=2000.0, viscous_friction=j_a / 2.0)  # tau = 2 s
-    else:
-        motor = MotorParams(torque_limit=100.0, speed_limit=2000.0, coulomb_friction=20.0 * j_a)  # 20 rad/s^2
-    speeds = wheels.momenta / j_a
-    t_f = 0.5
-    mw = _motor_wheels(wheels, motor, SpeedRamp(final_speeds=speeds), (WheelFault(k, t_f, "motor-off"),))
-    model = prepared.spacecraft(wheels=mw, spin=None, control="none", initial_omega_B=np.zeros(3),
-                                initial_eta=np.zeros(prepared.body.n_modes),
-                                initial_eta_dot=np.zeros(prepared.body.n_modes), quadratic_frame_torque=True)
-    raw = simulate(build_exudyn(model), 4.0, 0.01)
-    t = raw.time
-    after = t >= t_f
-    s0 = speeds[k]
-    if friction == "viscous":
-        expected = s0 * np.exp(-(t[after] - t_f) / 2.0)
-    else:
-        expected = s0 - np.sign(s0) * 20.0 * (t[after] - t_f)
-    rate = raw.wheel_states["psi_dot"][after, k]
-    assert abs(rate[-1] - s0) > 0.1 * abs(s0)                          # it really spins down
-    np.testing.assert_allclose(rate, expected, atol=1e-2 * abs(s0 - expected[-1]))
-    others = np.delete(raw.wheel_states["psi_dot"], k, axis=1)
-    np.testing.assert_allclose(others, np.broadcast_to(np.delete(speeds, k), others.shape), atol=1e-3 * abs(s0))
 
 
 @pytest.mark.parametrize("anti_windup", [True, False])

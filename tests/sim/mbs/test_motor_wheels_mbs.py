@@ -9,11 +9,13 @@
   with motor work and friction dissipation closed to 1e-6; both errors fall at order 2 in the step.
 * The analytic Jacobian gives the same trajectory as Exudyn's numerical one, in fewer iterations.
 * 6000 rpm rotors with 10 ms steps over 60 s: stable, no step cut, speed and momentum held.
+* A failed wheel spins down as its friction law says (closed forms), in both motor couplings.
 """
-import warnings
+import dataclasses
 
 import numpy as np
 import pytest
+from support.wheel_runs import prepared_quick_wheels
 
 import gyroshape.sim.mbs.motor_wheels as mbs_motor
 from gyroshape.sim.dynamics.energy import energy_and_momentum
@@ -22,8 +24,6 @@ from gyroshape.sim.dynamics.wheel_commands import SpeedRamp, TorqueProfile
 from gyroshape.sim.dynamics.wheels import wheel_energy_and_momentum
 from gyroshape.sim.mbs.solver import simulate
 from gyroshape.sim.mbs.spacecraft import build_exudyn
-from gyroshape.sim.run.scenario import example_scenario_path, load_scenario, with_overrides
-from gyroshape.sim.run.spinup import prepare_spinup
 
 pytestmark = pytest.mark.exudyn
 FAST_MOTOR = MotorParams(torque_limit=10.0, speed_limit=2000.0)
@@ -31,11 +31,7 @@ FAST_MOTOR = MotorParams(torque_limit=10.0, speed_limit=2000.0)
 
 @pytest.fixture(scope="module")
 def prepared():
-    scenario = with_overrides(load_scenario(example_scenario_path("quick")),
-                              {"wheels.layout": "2x4", "solver.t_end": 4.0})
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # footprints over the hole / edge
-        return prepare_spinup(scenario)
+    return prepared_quick_wheels()
 
 
 def _balances(model, raw):
@@ -140,10 +136,12 @@ def test_rated_speed_rotors_stable_with_10_ms_steps_over_60_s(prepared):
     assert np.abs(momentum - momentum[0]).max() < 1e-6 * np.abs(momentum[0]).max()
 
 
+@pytest.mark.parametrize("coupling", ["implicit", "sampled"])
 @pytest.mark.parametrize("friction", ["viscous", "coulomb"])
-def test_failed_wheel_spins_down_as_its_friction_law_says(prepared, friction):
+def test_failed_wheel_spins_down_as_its_friction_law_says(prepared, friction, coupling):
     """Motor off at t_f: J_a dpsi_dot/dt = -f(psi_dot) up to the housing's reaction rate (~J_a / I of
-    the spacecraft about the wheel axis, 0.5 %): viscous exponential, Coulomb linear (closed forms)."""
+    the spacecraft about the wheel axis, 0.5 %): viscous exponential, Coulomb linear (closed forms).
+    Both motor couplings (spin coordinates; rotors as momenta with the 20 ms sampled drive)."""
     wheels = prepared.wheels
     j_a = wheels.properties.rotor_axial_inertia
     k = int(np.argmax(np.abs(wheels.momenta)))
@@ -153,7 +151,8 @@ def test_failed_wheel_spins_down_as_its_friction_law_says(prepared, friction):
         motor = MotorParams(torque_limit=100.0, speed_limit=2000.0, coulomb_friction=20.0 * j_a)  # 20 rad/s^2
     speeds = wheels.momenta / j_a
     t_f = 0.5
-    mw = with_motor_law(wheels, motor, SpeedRamp(final_speeds=speeds), (WheelFault(k, t_f, "motor-off"),))
+    mw = dataclasses.replace(with_motor_law(wheels, motor, SpeedRamp(final_speeds=speeds), (WheelFault(k, t_f, "motor-off"),)),
+                             motor_coupling=coupling)
     model = prepared.spacecraft(wheels=mw, spin=None, control="none", initial_omega_B=np.zeros(3),
                                 initial_eta=np.zeros(prepared.body.n_modes),
                                 initial_eta_dot=np.zeros(prepared.body.n_modes), quadratic_frame_torque=True)
