@@ -137,15 +137,20 @@ def cumulative_work(t, torque, omega_z) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(t))])
 
 
-def balance_residual(change, supplied) -> float:
-    """Relative mismatch of a balance law, max_t |change - supplied| / max_t max(|change|, |supplied|) (-).
+def balance_residual(change, supplied, flows=()) -> float:
+    """Relative mismatch of a balance law, max_t |change - supplied| / scale (-).
 
+    scale = max_t of |change|, |supplied| and |each of ``flows``|: the largest term of the balance.
     E.g. change = E(t) - E(0) (J), supplied = integral tau omega dt (J); or the inertial angular
-    momentum change against the angular impulse (N m s). 0 if both vanish identically.
+    momentum change against the angular impulse (N m s). ``flows``: the individual terms when
+    ``change`` or ``supplied`` is a sum that may cancel (a seized wheel's brake takes the rotor's
+    energy while the structure's energy falls by as much: the sum stays small, the flow does not).
+    0 if everything vanishes identically.
     """
     change = np.asarray(change, dtype=float)
     supplied = np.asarray(supplied, dtype=float)
-    scale = max(float(np.max(np.abs(change), initial=0.0)), float(np.max(np.abs(supplied), initial=0.0)))
+    scale = max([float(np.max(np.abs(change), initial=0.0)), float(np.max(np.abs(supplied), initial=0.0))]
+                + [float(np.max(np.abs(np.asarray(f, dtype=float)), initial=0.0)) for f in flows])
     mismatch = float(np.max(np.abs(change - supplied), initial=0.0))
     if scale == 0.0:
         return 0.0 if mismatch == 0.0 else math.inf

@@ -394,8 +394,10 @@ def run_spinup(scenario: Scenario, *, memo=no_memo, progress=None) -> SpinupResu
         from gyroshape.sim.run.motor_telemetry import motor_telemetry
 
         telemetry = motor_telemetry(wheels, raw)
-        energy_residual = balance_residual(energy - energy[0] + dissipated + telemetry["friction_dissipation"],
-                                           work + telemetry["motor_work"])
+        friction = telemetry["friction_dissipation"]
+        energy_residual = balance_residual(energy - energy[0] + dissipated + friction, work + telemetry["motor_work"],
+                                           flows=(energy - energy[0], dissipated, friction, work,
+                                                  telemetry["motor_work"]))
     else:
         energy_residual = balance_residual(energy - energy[0] + dissipated, work)
     momentum_residual = balance_residual(momentum - momentum[0], impulse)  # all three inertial components

@@ -66,6 +66,8 @@ def test_balance_residual_is_relative_and_handles_zero():
     assert balance_residual([0.0, 1.0], [0.0, 0.0]) == 1.0
     assert balance_residual([0.0, 2.0, 4.0], [0.0, 2.0, 3.0]) == pytest.approx(0.25)
     assert math.isinf(balance_residual([0.0], [0.0])) is False
+    # terms that cancel in the sum: the scale is the largest individual flow
+    assert balance_residual([0.0, 1e-3], [0.0, 0.0], flows=([0.0, -100.0], [0.0, 100.001])) == pytest.approx(1e-3 / 100.001)
 
 
 def test_edge_node_is_outer_ring_on_positive_x_axis():
