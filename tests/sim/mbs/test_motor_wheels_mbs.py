@@ -8,7 +8,8 @@
   plate, friction): total angular momentum (structure + rotors) conserved to 1e-6, energy balance
   with motor work and friction dissipation closed to 1e-6; both errors fall at order 2 in the step.
 * The analytic Jacobian gives the same trajectory as Exudyn's numerical one, in fewer iterations.
-* 6000 rpm rotors with 10 ms steps over 60 s: stable, no step cut, speed and momentum held.
+* 6000 rpm rotors with 10 ms steps over 60 s: stable, no step cut, speed and momentum held (both
+  motor couplings).
 * A failed wheel spins down as its friction law says (closed forms), in both motor couplings.
 """
 import dataclasses
@@ -116,20 +117,24 @@ def test_analytic_jacobian_same_trajectory_fewer_iterations(prepared, exchange):
 
 
 @pytest.mark.slow
-def test_rated_speed_rotors_stable_with_10_ms_steps_over_60_s(prepared):
+@pytest.mark.parametrize("coupling", ["implicit", "sampled"])
+def test_rated_speed_rotors_stable_with_10_ms_steps_over_60_s(prepared, coupling):
     wheels = prepared.wheels
     j_a = wheels.properties.rotor_axial_inertia
     speeds = np.full(wheels.n_wheels, 2 * np.pi * 100.0) * np.sign(wheels.momenta)   # 6000 rpm
     motor = MotorParams(torque_limit=20.0, speed_limit=1.05 * 2 * np.pi * 100.0, coulomb_friction=5e-4)
     # up to 6000 rpm in 10 s (the plate follows quasi-statically), then held for 50 s
-    mw = with_motor_law(wheels, motor, SpeedRamp(final_speeds=speeds, ramp_time=10.0))
+    mw = dataclasses.replace(with_motor_law(wheels, motor, SpeedRamp(final_speeds=speeds, ramp_time=10.0)),
+                             motor_coupling=coupling)
     model = prepared.spacecraft(wheels=mw, spin=None, control="none", initial_omega_B=np.array([0.0, 0.0, 2.0]),
                                 quadratic_frame_torque=True)
     raw = simulate(build_exudyn(model), 60.0, 0.01)
     assert not raw.step_size_reduced
     # measured 6.5 Newton iterations per step (modified Newton; the gyrostat takes 2): see the report
     assert raw.newton_iterations / raw.n_steps < 8.0
-    held = raw.time >= 10.0
+    # the sampled drive (20 ms) ends the ramp's feed-forward a sample late: 1.2e-5 of the speed at
+    # t = 10 s, settled below 1e-5 within 0.8 s (5 / loop bandwidth = 1 s)
+    held = raw.time >= (10.0 if coupling == "implicit" else 11.0)
     np.testing.assert_allclose(raw.wheel_states["psi_dot"][held],
                                np.broadcast_to(speeds, raw.wheel_states["psi_dot"][held].shape), rtol=1e-5)
     _, momentum, h_w = _balances(model, raw)
