@@ -191,12 +191,20 @@ class SampledRotorOperators:
 
     def damping_from_sums(self, sums, eta) -> np.ndarray:
         """D (n, n) (N m s) from the sums W^T p over wheels and the modal coordinates eta (n_m,) (-)."""
+        return self.with_tilt(self.damping_linear(sums), eta)
+
+    def damping_linear(self, sums) -> np.ndarray:
+        """The part of D linear in the sums W^T p (without the eta part of H_w), (n, n) (N m s)."""
         n = 6 + self.n_modes
         rows, cols, values = self._scatter_d
         d = np.zeros(n * n)
         d[rows] = values * sums[cols]
-        d = d.reshape(n, n)
-        h_eta = d[3:6, 6:] @ eta                                    # the eta part of H_w: Q_p^T eta
+        return d.reshape(n, n)
+
+    def with_tilt(self, d_linear, eta) -> np.ndarray:
+        """D = d_linear with the eta part of H_w added to its frame block: -skew(Q_p^T eta) (new array)."""
+        d = d_linear.copy()
+        h_eta = d[3:6, 6:] @ eta                                    # Q_p^T eta
         d.flat[self._skew_index] += self._skew_sign * h_eta[self._skew_source]   # -skew(h_eta)
         return d
 
@@ -298,27 +306,43 @@ class SampledMotorLoop:
         self.anti_windup = (bool(getattr(getattr(law, "motor", None), "anti_windup", False))
                             and bool(getattr(law, "has_speed_command", False)))
         self._times: list = []
-        self._momenta: list = []
         self._source: list = []          # per step: the control sample whose torque acts at it
-        self._samples: list = []         # per control sample: (t, psi_law, psi_dot, tau)
+        # per control sample: (step index, t, p, psi_law, psi_dot, tau)
+        self._samples: list = []
 
     @property
     def last_time(self) -> float:
         """Time of the last recorded step (s); -inf before `start`."""
         return self._times[-1] if self._times else -np.inf
 
-    def _control(self, t, omega_B, eta, eta_dot, p):
-        """A control sample at time t: the torque acting from the next step on."""
+    def _acting_before(self, s: int) -> np.ndarray:
+        """The torque acting at sample s's own time: sample s - 1's (sample 0's own for s = 0)."""
+        return self._samples[s - 1][5] if s > 0 else self._samples[0][5]
+
+    def _momenta_at(self, k: int, t: float) -> np.ndarray:
+        """p at step k, time t (s), from the last sample: the trapezoid over the step after it (the
+        torque changes there), then the new torque held."""
+        index, t_s, p_s, _, _, tau = self._samples[-1]
+        if k == index:
+            return p_s
+        t_1 = self._times[index + 1]
+        return p_s + (0.5 * (t_1 - t_s)) * (self._acting_before(len(self._samples) - 1) + tau) + (t - t_1) * tau
+
+    def _control(self, k, t, omega_B, eta, eta_dot, p):
+        """A control sample at step k, time t: the torque acting from the next step on; the step
+        matrices' parts linear in time until the next sample."""
         ops = self.operators
         psi_dot = ops.relative_speeds(p, omega_B, eta, eta_dot)
         if self._samples:
-            t0, psi0, psi_dot0, _ = self._samples[-1]
+            _, t0, _, psi0, psi_dot0, _ = self._samples[-1]
             rate = 0.5 * (psi_dot0 + psi_dot)
             if self.anti_windup and self._hold.any():   # saturated: the integral holds its value
                 rate = np.where(self._hold, self._commanded, rate)
             psi = psi0 + (t - t0) * rate
+            acting = True
         else:
             psi = np.zeros_like(psi_dot)
+            acting = None
         if self.anti_windup:
             tau, saturated, commanded = self.law.axial_torque_sample(t, psi, psi_dot)
             self._hold = saturated
@@ -326,17 +350,29 @@ class SampledMotorLoop:
         else:
             tau = self.law.axial_torque_value(t, psi, psi_dot)
         tau = np.asarray(tau, dtype=float)
-        self._samples.append((t, psi, psi_dot, tau))
-        self._tau_sums = ops._wt @ tau
+        self._samples.append((k, t, p, psi, psi_dot, tau))
+        # D at the next step's end: p + step/2 (acting + tau); after it, D grows by D_lin(W^T tau) per
+        # second (built when a step between samples first needs it)
+        tau_sums = tau @ ops._w
+        acting_sums = tau_sums if acting is None else self._tau_sums
+        self._tau_sums = tau_sums
+        self._d_base = ops.damping_linear(p @ ops._w + (0.5 * self.step) * (acting_sums + tau_sums))
+        self._d_rate = None
+        self._t_base = t + self.step
+        self._torque_matrices = ops.torque_matrices_from_sums(tau_sums)
         return tau
 
-    def _matrices(self, eta, eta_dot, with_torque: bool):
-        ops = self.operators
-        d = ops.damping_from_sums(self._p_sums_next, eta + self.step * eta_dot)
+    def _matrices(self, t_next, eta, eta_dot, with_torque: bool):
+        if t_next == self._t_base:
+            d = self._d_base
+        else:
+            if self._d_rate is None:
+                self._d_rate = self.operators.damping_linear(self._tau_sums)
+            d = self._d_base + (t_next - self._t_base) * self._d_rate
+        d = self.operators.with_tilt(d, eta + self.step * eta_dot)
         if not with_torque:
             return d, None, None
-        k, f0 = ops.torque_matrices_from_sums(self._tau_sums)
-        return d, k, f0
+        return (d,) + self._torque_matrices
 
     def start(self, t, omega_B, eta, eta_dot, psi_dot):
         """Step 0 at time t (s) with the relative speeds psi_dot (n_w,) (rad/s).
@@ -348,45 +384,22 @@ class SampledMotorLoop:
         ops = self.operators
         p = ops.axial_inertia * (np.asarray(psi_dot, dtype=float) + ops.housing_axial_rates(omega_B, eta, eta_dot))
         self._times.append(float(t))
-        self._momenta.append(p)
         self._source.append(0)
-        tau = self._control(t, omega_B, eta, eta_dot, p)
-        self._tau_acting = tau
-        self._p = p
-        self._p_sums = ops._wt @ p
-        initial = (ops.damping_from_sums(self._p_sums, eta),) + ops.torque_matrices_from_sums(self._tau_sums)
-        self._p_sums_next = self._p_sums + self.step * self._tau_sums
-        return initial, self._matrices(eta, eta_dot, True)
+        self._control(0, t, omega_B, eta, eta_dot, p)
+        initial = (ops.damping_from_sums(p @ ops._w, eta),) + self._torque_matrices
+        return initial, self._matrices(t + self.step, eta, eta_dot, True)
 
     def advance(self, t, omega_B, eta, eta_dot):
         """Record the converged step at time t (s); returns the matrices for the next step's end
         ((D, K, f0) after a control sample, else (D, None, None))."""
-        h = t - self._times[-1]
-        n_s = len(self._samples)
-        # the torque acting at t is the last sample's; at the step after a sample the trapezoid
-        # averages the previous and the new one (tau_prev_sums kept for exactly that step)
-        if self._source[-1] != n_s - 1:   # first step after sample n_s - 1
-            prev = self._samples[n_s - 2][3] if n_s > 1 else self._tau_acting
-            tau = self._samples[-1][3]
-            p = self._p + (0.5 * h) * (prev + tau)
-            self._p_sums = self._p_sums + (0.5 * h) * (self._prev_tau_sums + self._tau_sums)
-        else:
-            tau = self._samples[-1][3]
-            p = self._p + h * tau
-            self._p_sums = self._p_sums + h * self._tau_sums
-        self._p = p
+        k = len(self._times)
         self._times.append(float(t))
-        self._momenta.append(p)
-        self._source.append(n_s - 1)
+        self._source.append(len(self._samples) - 1)
+        if k % self.sample_steps:
+            return self._matrices(t + self.step, eta, eta_dot, False)
         eta, eta_dot = np.asarray(eta, dtype=float), np.asarray(eta_dot, dtype=float)
-        sample = (len(self._times) - 1) % self.sample_steps == 0
-        if sample:
-            self._prev_tau_sums = self._tau_sums
-            self._control(t, omega_B, eta, eta_dot, p)
-            self._p_sums_next = self._p_sums + (0.5 * self.step) * (self._prev_tau_sums + self._tau_sums)
-        else:
-            self._p_sums_next = self._p_sums + self.step * self._tau_sums
-        return self._matrices(eta, eta_dot, sample)
+        self._control(k, t, omega_B, eta, eta_dot, self._momenta_at(k, t))
+        return self._matrices(t + self.step, eta, eta_dot, True)
 
     def records(self, omega_B, eta, eta_dot) -> dict:
         """Per-step series from the structure's states at the same steps.
@@ -406,8 +419,15 @@ class SampledMotorLoop:
         t = np.asarray(self._times)
         if np.shape(omega_B)[0] != t.shape[0]:
             raise ValueError(f"sampled motor loop: {t.shape[0]} steps recorded, {np.shape(omega_B)[0]} states given")
-        p = np.asarray(self._momenta)
         ops = self.operators
+        src = np.asarray(self._source)   # the control sample whose torque acts at each step
+        samples = self._samples
+        tau_s = np.asarray([sample[5] for sample in samples])
+        acting = tau_s[src]                                           # the torque acting at each step
+        # p: the samples' momenta, advanced by the trapezoidal rule of the acting torques
+        p = np.empty_like(acting)
+        p[0] = samples[0][2]
+        p[1:] = samples[0][2] + np.cumsum(0.5 * np.diff(t)[:, None] * (acting[1:] + acting[:-1]), axis=0)
         g = ops.housing_axial_rates_series(omega_B, eta, eta_dot)
         psi_dot = p / ops.axial_inertia - g
         # the housing's axial angle increment over each step, c_i(eta) . dq with dq = h (v_k + v_k+1) / 2
@@ -418,15 +438,12 @@ class SampledMotorLoop:
         increments[:-1, 1] = half * (ops.housing_axial_rates_series(omega_B[:-1], eta[1:], eta_dot[:-1]) + g[1:])
         psi = np.concatenate([np.zeros((1, p.shape[1])),
                               np.cumsum(0.5 * np.diff(t)[:, None] * (psi_dot[1:] + psi_dot[:-1]), axis=0)])
-        src = np.asarray(self._source)   # the control sample whose torque acts at each step
-        samples = self._samples
-        tau = np.asarray([samples[k][3] for k in range(len(samples))])
-        law_t = np.asarray([samples[k][0] for k in range(len(samples))])
-        law_psi = np.asarray([samples[k][1] for k in range(len(samples))])
-        law_psi_dot = np.asarray([samples[k][2] for k in range(len(samples))])
+        law_t = np.asarray([sample[1] for sample in samples])
+        law_psi = np.asarray([sample[3] for sample in samples])
+        law_psi_dot = np.asarray([sample[4] for sample in samples])
         return {"time": _ro(t), "psi": _ro(psi), "psi_dot": _ro(psi_dot), "momentum_abs": _ro(p),
                 "housing_increments": _ro(increments),
-                "axial_torque": _ro(tau[src]), "law_time": _ro(law_t[src]), "law_psi": _ro(law_psi[src]),
+                "axial_torque": _ro(acting), "law_time": _ro(law_t[src]), "law_psi": _ro(law_psi[src]),
                 "law_psi_dot": _ro(law_psi_dot[src])}
 
 
