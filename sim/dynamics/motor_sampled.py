@@ -24,7 +24,7 @@ psi_dot_i = p_i / J_a - g_i (`relative_speeds`).
 
 Sampling (the deviation, stated): the motor law tau_i = u_i - f_i - b_i (speed loop, limits,
 friction, faults) is evaluated at the drive's sample times (every ``sample_steps`` integrator
-steps: ``wheels.sample_time``, default `DEFAULT_DRIVE_PERIOD` = 20 ms, a 50 Hz digital drive),
+steps: ``wheels.sample_time``, default `DEFAULT_DRIVE_PERIOD` = 50 ms, a 20 Hz digital drive),
 from the converged state at t_k, and acts from t_{k+1} on (one integrator step of computation
 delay), linear over that step (first-order hold) and constant until the next sample. The drive
 period is a physical parameter: as the integrator step shrinks the run converges to the
@@ -37,7 +37,7 @@ rule, so the rotors' momenta are advanced by the same rule,
 and the impulse the structure receives equals the rotors' change in every step: the total
 angular momentum balance closes to the solver's tolerance. Friction is sampled likewise: keep
 the step well below the friction and brake time constants (J_a / c_v, seize_time) and the loop's
-1 / bandwidth (stable for T * bandwidth << 1; default 5 rad/s at 20 ms: 0.1), and, for a wheel
+1 / bandwidth (stable for T * bandwidth << 1; default 5 rad/s at 50 ms: 0.25), and, for a wheel
 crossing zero speed under Coulomb friction, T c_c / (J_a w_s) < 2 (w_s the tanh speed scale).
 
 Second-order term: the frame torque H_w x omega uses the modal coordinates of the step's end,
@@ -65,7 +65,7 @@ def _scatter(columns: np.ndarray):
     return rows, cols, columns[rows, cols]
 
 
-__all__ = ["MOTOR_COUPLINGS", "DEFAULT_DRIVE_PERIOD", "SampledRotorOperators", "SampledMotorLoop", "sample_steps", "sampled_operators",
+__all__ = ["MOTOR_COUPLINGS", "DEFAULT_DRIVE_PERIOD", "with_drive_period", "SampledRotorOperators", "SampledMotorLoop", "sample_steps", "sampled_operators",
            "sampled_energy_and_momentum", "sampled_energy_flows"]
 
 #: wheels.motor_coupling: 'sampled' (this module, fast) or 'implicit' (spin coordinates, sim.dynamics.rotor_coupling)
@@ -239,8 +239,9 @@ class SampledRotorOperators:
         return np.asarray(momenta, dtype=float) / self.axial_inertia - self.housing_axial_rates(omega_B, eta, eta_dot)
 
 
-#: default drive sample period (s): a 50 Hz digital wheel drive (60x the default 5 rad/s loop bandwidth)
-DEFAULT_DRIVE_PERIOD = 0.02
+#: default drive sample period (s): a 20 Hz digital wheel drive (25x the default 0.8 Hz loop bandwidth;
+#: Basilisk's flight-software torque commands, held between updates, typically run at 10 Hz or slower)
+DEFAULT_DRIVE_PERIOD = 0.05
 
 
 def sample_steps(wheels, step: float) -> int:
@@ -260,6 +261,16 @@ def sample_steps(wheels, step: float) -> int:
     return n
 
 
+def with_drive_period(wheels, step: float):
+    """``wheels`` (model 'motor', coupling 'sampled') with the motor law's ``drive_period`` set for
+    integrator step ``step`` (s): (sample_steps + 1) step, so that the speed limiter accounts for a
+    torque held one drive period and one step of delay (sim.dynamics.motor_wheels.MotorWheelLaw)."""
+    from dataclasses import replace
+
+    period = (sample_steps(wheels, step) + 1) * step
+    return replace(wheels, motors=replace(wheels.motors, drive_period=period))
+
+
 def sampled_operators(wheels, mode_shapes) -> SampledRotorOperators:
     """`SampledRotorOperators` of a WheelSet (model 'motor') on the body's FEM mode shapes."""
     return SampledRotorOperators(rotor_coupling(wheels, mode_shapes))
@@ -268,26 +279,29 @@ def sampled_operators(wheels, mode_shapes) -> SampledRotorOperators:
 class SampledMotorLoop:
     """The discrete-time rotor states of a sampled motor-wheel run (module docstring).
 
-    Call `start` with the initial state, then `advance` after every converged step. The motor law
-    is evaluated every ``sample_steps`` steps (the drive's sample period); each `advance` returns
-    the matrices to write for the next step's end: (D, K, f0) at a control sample, (D, None, None)
-    between samples (K and f0 depend on the torque only). `records` gives the per-step series.
+    Call `start` with the initial state, then `advance` after every converged step. The motor
+    torque u is evaluated every ``sample_steps`` steps (the drive's sample period) and held; the
+    bearing friction and the seizure brake (``law.drag``) act at every step, from the previous
+    step's relative spin (they are physics, not the drive). Each `advance` returns the matrices
+    for the next step's end: (D, K, f0) when the torque changes, (D, None, None) when only the
+    momenta do. `records` gives the per-step series.
 
     Parameters
     ----------
     operators : SampledRotorOperators
     law : sim.dynamics.motor_wheels.MotorWheelLaw
-        The motor law (speed loop, limits, friction, faults): ``law.axial_torque_value`` at the
-        control samples, ``law.state`` for the telemetry.
+        The motor law (speed loop, limits, friction, faults): ``axial_torque_value`` /
+        ``axial_torque_sample`` at the drive's samples, ``drag`` between them, ``state`` for the
+        telemetry.
     step : float
         Planned integrator step h (s), > 0 (each advance takes its actual step from the times).
     sample_steps : int
-        Steps per control sample (>= 1; 1: the law at every step).
+        Steps per drive sample (>= 1; 1: the law at every step).
 
     Notes
     -----
     The speed loop's integral uses the relative spin angle integrated by the trapezoidal rule
-    over the control samples (a digital integrator); the recorded angle psi integrates every step.
+    over the drive's samples (a digital integrator); the recorded angle psi integrates every step.
     With ``law.motor.anti_windup`` the integrated angle of a wheel whose motor saturated at the
     previous sample advances with the commanded speed instead (conditional integration: the
     integral term theta_c - psi holds its value while the torque or speed limit binds).
@@ -305,101 +319,110 @@ class SampledMotorLoop:
         # anti-windup needs a speed loop (an open-loop torque profile has no integral)
         self.anti_windup = (bool(getattr(getattr(law, "motor", None), "anti_windup", False))
                             and bool(getattr(law, "has_speed_command", False)))
+        self.has_drag = bool(getattr(law, "has_drag", False))
         self._times: list = []
-        self._source: list = []          # per step: the control sample whose torque acts at it
-        # per control sample: (step index, t, p, psi_law, psi_dot, tau)
-        self._samples: list = []
+        self._momenta: list = []
+        self._acting: list = []          # per step: the axial torque acting at it (N m)
+        self._drag: list = []            # per step: its friction + brake part (N m)
+        self._source: list = []          # per step: the drive sample whose motor torque acts at it
+        self._samples: list = []         # per drive sample: (t, psi_law, psi_dot)
 
     @property
     def last_time(self) -> float:
         """Time of the last recorded step (s); -inf before `start`."""
         return self._times[-1] if self._times else -np.inf
 
-    def _acting_before(self, s: int) -> np.ndarray:
-        """The torque acting at sample s's own time: sample s - 1's (sample 0's own for s = 0)."""
-        return self._samples[s - 1][5] if s > 0 else self._samples[0][5]
-
-    def _momenta_at(self, k: int, t: float) -> np.ndarray:
-        """p at step k, time t (s), from the last sample: the trapezoid over the step after it (the
-        torque changes there), then the new torque held."""
-        index, t_s, p_s, _, _, tau = self._samples[-1]
-        if k == index:
-            return p_s
-        t_1 = self._times[index + 1]
-        return p_s + (0.5 * (t_1 - t_s)) * (self._acting_before(len(self._samples) - 1) + tau) + (t - t_1) * tau
-
-    def _control(self, k, t, omega_B, eta, eta_dot, p):
-        """A control sample at step k, time t: the torque acting from the next step on; the step
-        matrices' parts linear in time until the next sample."""
-        ops = self.operators
-        psi_dot = ops.relative_speeds(p, omega_B, eta, eta_dot)
+    def _sample(self, t, psi_dot):
+        """A drive sample: the motor torque u (held) and (tau = u - drag, drag) now (drag None
+        without friction and brakes)."""
         if self._samples:
-            _, t0, _, psi0, psi_dot0, _ = self._samples[-1]
+            t0, psi0, psi_dot0 = self._samples[-1]
             rate = 0.5 * (psi_dot0 + psi_dot)
             if self.anti_windup and self._hold.any():   # saturated: the integral holds its value
                 rate = np.where(self._hold, self._commanded, rate)
             psi = psi0 + (t - t0) * rate
-            acting = True
         else:
             psi = np.zeros_like(psi_dot)
-            acting = None
         if self.anti_windup:
             tau, saturated, commanded = self.law.axial_torque_sample(t, psi, psi_dot)
+            if self._samples:
+                fresh = saturated & ~self._hold
+                if fresh.any():   # saturated from now on: hold the integral over this period too
+                    psi = np.where(fresh, psi0 + (t - t0) * commanded, psi)
+                    tau, saturated, commanded = self.law.axial_torque_sample(t, psi, psi_dot)
             self._hold = saturated
             self._commanded = commanded
         else:
             tau = self.law.axial_torque_value(t, psi, psi_dot)
         tau = np.asarray(tau, dtype=float)
-        self._samples.append((k, t, p, psi, psi_dot, tau))
-        # D at the next step's end: p + step/2 (acting + tau); after it, D grows by D_lin(W^T tau) per
-        # second (built when a step between samples first needs it)
-        tau_sums = tau @ ops._w
-        acting_sums = tau_sums if acting is None else self._tau_sums
-        self._tau_sums = tau_sums
-        self._d_base = ops.damping_linear(p @ ops._w + (0.5 * self.step) * (acting_sums + tau_sums))
-        self._d_rate = None
-        self._t_base = t + self.step
-        self._torque_matrices = ops.torque_matrices_from_sums(tau_sums)
-        return tau
+        self._samples.append((t, psi, psi_dot))
+        drag = self.law.drag(t, psi_dot) if self.has_drag else None
+        self._u = tau if drag is None else tau + drag
+        return tau, drag
 
-    def _matrices(self, t_next, eta, eta_dot, with_torque: bool):
-        if t_next == self._t_base:
+    def _plan(self, t, p, tau_now, tau_next, drag_next, eta, eta_dot, changed: bool):
+        """Matrices for the next step's end (t + step): momenta p + step/2 (tau_now + tau_next)."""
+        ops = self.operators
+        self._next = (tau_next, drag_next)
+        t_next = t + self.step
+        if changed:   # a new torque: D from the planned momenta, D's rate and K, f0 from the new torque
+            self._tau_sums = tau_next @ ops._w
+            self._d_base = ops.damping_linear((p + (0.5 * self.step) * (tau_now + tau_next)) @ ops._w)
+            self._d_rate = None
+            self._t_base = t_next
             d = self._d_base
-        else:
+        else:         # the same torque: D linear in time
             if self._d_rate is None:
-                self._d_rate = self.operators.damping_linear(self._tau_sums)
+                self._d_rate = ops.damping_linear(self._tau_sums)
             d = self._d_base + (t_next - self._t_base) * self._d_rate
-        d = self.operators.with_tilt(d, eta + self.step * eta_dot)
-        if not with_torque:
+        d = ops.with_tilt(d, eta + self.step * eta_dot)
+        if not changed:
             return d, None, None
-        return (d,) + self._torque_matrices
+        return (d,) + ops.torque_matrices_from_sums(self._tau_sums)
 
     def start(self, t, omega_B, eta, eta_dot, psi_dot):
         """Step 0 at time t (s) with the relative speeds psi_dot (n_w,) (rad/s).
 
         Returns ((D, K, f0) acting at t, for the initial accelerations; (D, K, f0) for the first
-        step's end). The torque of sample 0 acts at t and from the first step's end on.
+        step's end). The torque of sample 0 acts at t and at the first step's end.
         """
         eta, eta_dot = np.asarray(eta, dtype=float), np.asarray(eta_dot, dtype=float)
         ops = self.operators
-        p = ops.axial_inertia * (np.asarray(psi_dot, dtype=float) + ops.housing_axial_rates(omega_B, eta, eta_dot))
+        psi_dot = np.asarray(psi_dot, dtype=float)
+        p = ops.axial_inertia * (psi_dot + ops.housing_axial_rates(omega_B, eta, eta_dot))
+        tau, drag = self._sample(t, psi_dot)
+        drag = np.zeros_like(tau) if drag is None else drag
         self._times.append(float(t))
+        self._momenta.append(p)
+        self._acting.append(tau)
+        self._drag.append(drag)
         self._source.append(0)
-        self._control(0, t, omega_B, eta, eta_dot, p)
-        initial = (ops.damping_from_sums(p @ ops._w, eta),) + self._torque_matrices
-        return initial, self._matrices(t + self.step, eta, eta_dot, True)
+        initial = (ops.damping_from_sums(p @ ops._w, eta),) + ops.torque_matrices_from_sums(tau @ ops._w)
+        return initial, self._plan(t, p, tau, tau, drag, eta, eta_dot, True)
 
     def advance(self, t, omega_B, eta, eta_dot):
         """Record the converged step at time t (s); returns the matrices for the next step's end
-        ((D, K, f0) after a control sample, else (D, None, None))."""
+        ((D, K, f0) when the torque changes, else (D, None, None))."""
         k = len(self._times)
+        tau, drag = self._next                                     # acting at this step
+        p = self._momenta[-1] + (0.5 * (t - self._times[-1])) * (self._acting[-1] + tau)
         self._times.append(float(t))
+        self._momenta.append(p)
+        self._acting.append(tau)
+        self._drag.append(drag)
         self._source.append(len(self._samples) - 1)
-        if k % self.sample_steps:
-            return self._matrices(t + self.step, eta, eta_dot, False)
+        sample = k % self.sample_steps == 0
+        if not (sample or self.has_drag):
+            return self._plan(t, p, tau, tau, drag, eta, eta_dot, False)
         eta, eta_dot = np.asarray(eta, dtype=float), np.asarray(eta_dot, dtype=float)
-        self._control(k, t, omega_B, eta, eta_dot, self._momenta_at(k, t))
-        return self._matrices(t + self.step, eta, eta_dot, True)
+        psi_dot = self.operators.relative_speeds(p, omega_B, eta, eta_dot)
+        if sample:
+            tau_next, drag_next = self._sample(t, psi_dot)
+            drag_next = drag if drag_next is None else drag_next
+        else:         # between samples: the held motor torque minus the drag at this step's spin
+            drag_next = self.law.drag(t, psi_dot)
+            tau_next = self._u - drag_next
+        return self._plan(t, p, tau, tau_next, drag_next, eta, eta_dot, True)
 
     def records(self, omega_B, eta, eta_dot) -> dict:
         """Per-step series from the structure's states at the same steps.
@@ -413,21 +436,17 @@ class SampledMotorLoop:
         dict of (n, n_w) arrays: 'psi' (rad), 'psi_dot' (rad/s), 'momentum_abs' p (N m s),
         'housing_increments' (n, 2, n_w): the housing's axial angle increment over the step from
         each sample, with the mount of the step's start and of its end (rad; last row 0),
-        'axial_torque' tau acting at each step (N m), 'law_psi' and 'law_psi_dot' (the law's inputs
-        at the sample whose torque acts, rad and rad/s), and 'time' (n,) (s).
+        'axial_torque' tau acting at each step and 'drag_torque' its friction + brake part (N m),
+        'law_time', 'law_psi' and 'law_psi_dot' (the law's inputs at the drive sample whose motor
+        torque acts, s, rad and rad/s), and 'time' (n,) (s).
         """
         t = np.asarray(self._times)
         if np.shape(omega_B)[0] != t.shape[0]:
             raise ValueError(f"sampled motor loop: {t.shape[0]} steps recorded, {np.shape(omega_B)[0]} states given")
         ops = self.operators
-        src = np.asarray(self._source)   # the control sample whose torque acts at each step
-        samples = self._samples
-        tau_s = np.asarray([sample[5] for sample in samples])
-        acting = tau_s[src]                                           # the torque acting at each step
-        # p: the samples' momenta, advanced by the trapezoidal rule of the acting torques
-        p = np.empty_like(acting)
-        p[0] = samples[0][2]
-        p[1:] = samples[0][2] + np.cumsum(0.5 * np.diff(t)[:, None] * (acting[1:] + acting[:-1]), axis=0)
+        src = np.asarray(self._source)   # the drive sample whose motor torque acts at each step
+        acting = np.asarray(self._acting)
+        p = np.asarray(self._momenta)
         g = ops.housing_axial_rates_series(omega_B, eta, eta_dot)
         psi_dot = p / ops.axial_inertia - g
         # the housing's axial angle increment over each step, c_i(eta) . dq with dq = h (v_k + v_k+1) / 2
@@ -438,13 +457,14 @@ class SampledMotorLoop:
         increments[:-1, 1] = half * (ops.housing_axial_rates_series(omega_B[:-1], eta[1:], eta_dot[:-1]) + g[1:])
         psi = np.concatenate([np.zeros((1, p.shape[1])),
                               np.cumsum(0.5 * np.diff(t)[:, None] * (psi_dot[1:] + psi_dot[:-1]), axis=0)])
-        law_t = np.asarray([sample[1] for sample in samples])
-        law_psi = np.asarray([sample[3] for sample in samples])
-        law_psi_dot = np.asarray([sample[4] for sample in samples])
+        samples = self._samples
+        law_t = np.asarray([sample[0] for sample in samples])
+        law_psi = np.asarray([sample[1] for sample in samples])
+        law_psi_dot = np.asarray([sample[2] for sample in samples])
         return {"time": _ro(t), "psi": _ro(psi), "psi_dot": _ro(psi_dot), "momentum_abs": _ro(p),
-                "housing_increments": _ro(increments),
-                "axial_torque": _ro(acting), "law_time": _ro(law_t[src]), "law_psi": _ro(law_psi[src]),
-                "law_psi_dot": _ro(law_psi_dot[src])}
+                "housing_increments": _ro(increments), "axial_torque": _ro(acting),
+                "drag_torque": _ro(np.asarray(self._drag)), "law_time": _ro(law_t[src]),
+                "law_psi": _ro(law_psi[src]), "law_psi_dot": _ro(law_psi_dot[src])}
 
 
 def sampled_energy_and_momentum(model, result):
@@ -469,10 +489,10 @@ def sampled_energy_and_momentum(model, result):
 def sampled_energy_flows(law, t, records) -> tuple[np.ndarray, np.ndarray]:
     """Cumulative motor work and friction (+ brake) dissipation (n_t,) (J) of a sampled run.
 
-    Each torque component c (the motor torque u, the friction f + b) is linear in time within a
-    step (first-order hold, module docstring), from the law at the control sample whose torque
-    acts at each end (``records['law_time']``, ``'law_psi'``, ``'law_psi_dot'``). Its work on
-    the relative spin psi = (rotor angle) - (housing axial angle):
+    Each torque component c (the motor torque u, the friction f + b: ``records['drag_torque']``,
+    the part of the acting torque ``records['axial_torque']`` that is not the motor) is linear in
+    time within a step (first-order hold, module docstring). Its work on the relative spin
+    psi = (rotor angle) - (housing axial angle):
 
     * on the rotor, the integral of c p / J_a dt: exact by Simpson's rule (c linear and p
       quadratic in time: p(t_k + h/2) = p_k + h tau_k / 2 + h (tau_k+1 - tau_k) / 8), so the sum
@@ -487,8 +507,8 @@ def sampled_energy_flows(law, t, records) -> tuple[np.ndarray, np.ndarray]:
     ----------
     law : sim.dynamics.motor_wheels.MotorWheelLaw
     t : (n_t,) sample times (s).
-    records : dict of `SampledMotorLoop.records` ('momentum_abs', 'axial_torque',
-        'housing_increments', 'law_time', 'law_psi', 'law_psi_dot').
+    records : dict of `SampledMotorLoop.records` ('momentum_abs', 'axial_torque', 'drag_torque',
+        'housing_increments').
     """
     t = np.asarray(t, dtype=float)
     tau = np.asarray(records["axial_torque"], dtype=float)
@@ -498,8 +518,7 @@ def sampled_energy_flows(law, t, records) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"records['housing_increments'] has shape {increments.shape}: expected "
                          f"{(t.shape[0], 2, tau.shape[1])}")
     j_a = law.axial_inertia
-    state = law.state(np.asarray(records["law_time"]), records["law_psi"], records["law_psi_dot"])
-    friction = np.asarray(state.friction_torque)
+    friction = np.asarray(records["drag_torque"], dtype=float)
     h = np.diff(t)[:, None]
     p_mid = p[:-1] + 0.5 * h * tau[:-1] + 0.125 * h * (tau[1:] - tau[:-1])
 

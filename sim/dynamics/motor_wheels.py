@@ -236,12 +236,18 @@ class MotorWheelLaw:
         `SpeedSchedule` (written by a controller during the run) is kept within omega_max by its writer.
     faults : tuple of WheelFault
         At most one per wheel.
+    drive_period : float
+        Time from one motor-torque sample to the end of its action (s), >= 0: 0 for a continuous law;
+        for a sampled drive the sample period plus the integrator step. The outward motor torque is
+        then also capped at J_a (omega_max - |psi_dot|) / drive_period (flagged as saturation), so no
+        held torque carries a wheel past omega_max before the next sample.
     """
 
     motor: MotorParams
     axial_inertia: float
     command: object
     faults: tuple = ()
+    drive_period: float = 0.0
     command_clipped: np.ndarray = field(default=None, repr=False)
     _fault_time: np.ndarray = field(default=None, repr=False)
     _fault_kind: np.ndarray = field(default=None, repr=False)
@@ -279,7 +285,13 @@ class MotorWheelLaw:
         object.__setattr__(self, "faults", faults)
         # fast-path data (axial_torque_value)
         object.__setattr__(self, "_first_fault", float(t_f.min()))
-        object.__setattr__(self, "_fade_start", (1.0 - SPEED_LIMIT_BAND) * self.motor.speed_limit)
+        if not (self.drive_period >= 0.0 and math.isfinite(self.drive_period)):
+            raise ValueError(f"drive_period = {self.drive_period!r} s is invalid: valid is a finite value >= 0")
+        # fast path below both the fade band (top 1 % of omega_max) and the speed a held full torque
+        # could still add within one drive period (the predictive cap in `_evaluate`)
+        margin = max(SPEED_LIMIT_BAND * self.motor.speed_limit,
+                     self.motor.torque_limit * self.drive_period / self.axial_inertia)
+        object.__setattr__(self, "_fade_start", self.motor.speed_limit - margin)
         object.__setattr__(self, "_has_friction", self.motor.viscous_friction > 0 or self.motor.coulomb_friction > 0)
         ramp = self.command if isinstance(self.command, SpeedRamp) else None
         object.__setattr__(self, "_ramp", ramp)
@@ -361,6 +373,13 @@ class MotorWheelLaw:
         du_rate = np.where(sat_speed, factor * du_rate - np.sign(w) * u / band, du_rate)
         du_angle = du_angle * factor
         u = u * factor
+        if self.drive_period > 0.0:   # sampled drive: a torque held one period must not pass omega_max
+            cap = j * np.maximum(mp.speed_limit - speed, 0.0) / self.drive_period
+            capped = outward & (np.abs(u) > cap)
+            u = np.where(capped, np.sign(u) * cap, u)
+            du_rate = np.where(capped, -np.sign(u) * np.sign(w) * j / self.drive_period, du_rate)
+            du_angle = np.where(capped, 0.0, du_angle)
+            sat_speed = sat_speed | capped
         # faults: no motor torque; seizure brake
         u = np.where(off, 0.0, u)
         du_rate = np.where(off, 0.0, du_rate)
@@ -394,6 +413,21 @@ class MotorWheelLaw:
 
     def _fast_path(self, t: float, w) -> bool:
         return not (t >= self._first_fault or abs(w).max() > self._fade_start)
+
+    @property
+    def has_drag(self) -> bool:
+        """True if any wheel can feel bearing friction or a seizure brake (else the drag is zero)."""
+        return bool(self._has_friction or np.any(np.asarray(self._fault_kind) == FAULT_KINDS.index("seized")))
+
+    def drag(self, t: float, psi_dot) -> np.ndarray:
+        """Bearing friction plus seizure brake f + b (n,) (N m) at one time t (s), relative spin
+        psi_dot (n,) (rad/s): the part of `axial_torque`'s tau = u - f - b that is not the motor."""
+        f = self.motor.friction_value(psi_dot) if self._has_friction else np.zeros(np.shape(psi_dot))
+        if t >= self._first_fault:
+            seized = (t >= self._fault_time) & (self._fault_kind == FAULT_KINDS.index("seized"))
+            if seized.any():
+                f = f + np.where(seized, self.axial_inertia / self.motor.seize_time * psi_dot, 0.0)
+        return f
 
     @property
     def has_speed_command(self) -> bool:

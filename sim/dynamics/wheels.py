@@ -323,7 +323,7 @@ class WheelSet:
         (sim.dynamics.motor_sampled; the housings then carry no rotor axial inertia, as in 'rotor').
     sample_time : float or None
         Coupling 'sampled' only: the motor drive's sample period (s), a whole multiple of the
-        integrator step; None: 20 ms (50 Hz) rounded up to whole steps
+        integrator step; None: 50 ms (20 Hz) rounded up to whole steps
         (sim.dynamics.motor_sampled.DEFAULT_DRIVE_PERIOD).
     """
 

@@ -28,7 +28,7 @@ Schema (SI units; defaults in brackets)::
                 model 'motor' (rotors driven by a motor, sim.dynamics.motor_wheels): motor_coupling
                 ['sampled'] ('sampled': rotors as axial momenta, motor law sampled once per step,
                 sim.dynamics.motor_sampled; 'implicit': a spin coordinate per rotor), sample_time [- s]
-                (the sampled drive's period, a multiple of solver.step; unset: 20 ms, a 50 Hz drive,
+                (the sampled drive's period, a multiple of solver.step; unset: 50 ms, a 20 Hz drive,
                 rounded up to whole steps), anti_windup
                 [- bool] (clamp the speed loop's integral while saturated; unset: on for 'sampled'), motor_preset [-] ('honeywell-hr12' | '-hr14' | '-hr16'; else MotorParams defaults),
                 torque_limit [- N m], speed_limit [- rad/s], power_limit [- W], viscous_friction
@@ -451,7 +451,7 @@ class WheelsSection(_Section):
     anti_windup: bool | None = _key(None, "bool", "", "clamp the speed loop's integral while the motor saturates "
                                     "(sampled drives; None: on for 'sampled', off for 'implicit')", optional=True)
     sample_time: float | None = _key(None, "float", "s", "motor drive sample period (coupling 'sampled'; a whole "
-                                     "multiple of solver.step; None: 20 ms rounded up to whole steps)",
+                                     "multiple of solver.step; None: 50 ms rounded up to whole steps)",
                                      optional=True, **_POSITIVE)
     ramp_time: float = _key(0.0, "float", "s", "speed command ramp from 0 to the stored momenta (0: held)",
                             **_NONNEGATIVE)

@@ -292,6 +292,10 @@ def prepare_spinup(scenario: Scenario, *, memo=no_memo) -> PreparedRun:
 
             stability_plate = nonlinear.plate if design is model else VonKarmanPlate.from_model(design)
         wheels, feedback = shape_feedback_wheels(scenario, model, body, wheels, stability_plate)
+    if wheels is not None and wheels.model == "motor" and wheels.motor_coupling == "sampled":
+        from gyroshape.sim.dynamics.motor_sampled import with_drive_period
+
+        wheels = with_drive_period(wheels, scenario.solver.step)  # the speed limiter knows the drive period
 
     hub = scenario.hub_params()
     s = scenario.spin

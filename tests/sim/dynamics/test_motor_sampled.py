@@ -123,9 +123,9 @@ class _Wheels:
 
 
 def test_sample_time_must_be_a_whole_multiple_of_the_step():
-    assert sample_steps(_Wheels(None), 0.01) == 2          # default 20 ms drive
-    assert sample_steps(_Wheels(None), 0.015) == 2         # rounded up to whole steps
-    assert sample_steps(_Wheels(None), 0.05) == 1
+    assert sample_steps(_Wheels(None), 0.01) == 5          # default 50 ms drive
+    assert sample_steps(_Wheels(None), 0.015) == 4         # rounded up to whole steps
+    assert sample_steps(_Wheels(None), 0.1) == 1
     assert sample_steps(_Wheels(0.05), 0.01) == 5
     with pytest.raises(ValueError, match=r"wheels.sample_time = 0.025 s .*solver.step = 0.01 s"):
         sample_steps(_Wheels(0.025), 0.01)

@@ -123,3 +123,31 @@ def test_presets_carry_their_datasheet_figures():
     assert set(WHEEL_PRESETS) == {"honeywell-hr12", "honeywell-hr14", "honeywell-hr16"}
     with pytest.raises(ValueError, match="valid values are honeywell-hr12"):
         wheel_preset("rw-9000")
+
+
+def test_a_sampled_drive_caps_the_outward_torque_so_a_held_sample_cannot_pass_omega_max():
+    """drive_period T: outward |u| <= J_a (omega_max - |w|) / T (flagged), so a torque held for T
+    brings the wheel at most to omega_max; inward torque and speeds far from the limit are untouched;
+    the fast path and the drag agree with the full law."""
+    j_a, w_max, period = 0.01, 600.0, 0.06
+    motor = MotorParams(torque_limit=5.0, speed_limit=w_max, coulomb_friction=1e-3)
+    law = MotorWheelLaw(motor=motor, axial_inertia=j_a, command=SpeedRamp(final_speeds=np.full(4, w_max)),
+                        drive_period=period)
+    w = np.array([590.0, 599.0, 100.0, 595.0])
+    psi = np.asarray(law.command.angle(1.0), dtype=float).copy()
+    psi[:2] -= 10.0                                              # wheels 0, 1: behind, pushing outward
+    psi[3] += 100.0                                              # wheel 3: far ahead of its command angle
+    state = law.state(1.0, psi, w)
+    u = np.asarray(state.motor_torque)
+    cap = j_a * (w_max - w) / period
+    outward = u * w > 0
+    assert np.all(np.abs(u[outward]) <= cap[outward] * (1 + 1e-12))
+    assert state.saturated[0] and state.saturated[1]             # the cap binds near the limit
+    assert np.all(w[outward] + np.abs(u[outward]) * period / j_a <= w_max * (1 + 1e-12))
+    assert u[2] == pytest.approx(motor.torque_limit)             # far from the limit: full torque
+    assert u[3] == pytest.approx(-motor.torque_limit)            # inward torque is not capped
+    tau, _, _ = law.axial_torque(1.0, psi, w)
+    np.testing.assert_allclose(law.axial_torque_value(1.0, psi, w), tau, rtol=1e-14)
+    np.testing.assert_allclose(u - law.drag(1.0, w), tau, rtol=1e-14)
+    with pytest.raises(ValueError, match="drive_period = -1.0"):
+        MotorWheelLaw(motor=motor, axial_inertia=j_a, command=SpeedRamp(final_speeds=np.ones(4)), drive_period=-1.0)

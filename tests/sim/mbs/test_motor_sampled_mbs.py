@@ -1,6 +1,6 @@
 """Sampled motor wheels (sim.mbs.motor_sampled, sim.dynamics.motor_sampled) in Exudyn: physics checks.
 
-Drives at the default 20 ms sample period unless stated.
+Drives at the default 50 ms sample period unless stated.
 
 * Torque-free, the motors trading momentum between rotors and plate (wobbling frame, bending
   plate, friction): total angular momentum (structure + rotors) conserved to 1e-6 at 10 ms steps,
@@ -21,6 +21,7 @@ import pytest
 from support.wheel_runs import prepared_quick_wheels
 
 from gyroshape.sim.dynamics.energy import energy_and_momentum
+from gyroshape.sim.dynamics.motor_sampled import DEFAULT_DRIVE_PERIOD
 from gyroshape.sim.dynamics.motor_wheels import MotorParams, with_motor_law
 from gyroshape.sim.dynamics.wheel_commands import SpeedRamp, TorqueProfile
 from gyroshape.sim.dynamics.wheels import wheel_energy_and_momentum
@@ -126,7 +127,7 @@ def test_motors_holding_speed_reproduce_the_gyrostat(prepared):
 def test_a_saturated_speed_ramp_follows_the_torque_limit_and_anti_windup_stops_the_overshoot(prepared, anti_windup):
     """A 0.2 s ramp the motors cannot follow: while saturated each wheel accelerates at u_max / J_a
     (closed form, up to the housing's reaction); after it, the clamped integral (anti-windup) ends
-    within 3 % of the command (20 ms drive: 2.1 %), the wound-up one overshoots by more than 10 %."""
+    within 5 % of the command (50 ms drive: 3.8 %), the wound-up one overshoots by more than 10 % (71 %)."""
     wheels = prepared.wheels
     j_a = wheels.properties.rotor_axial_inertia
     speeds = wheels.momenta / j_a
@@ -139,15 +140,18 @@ def test_a_saturated_speed_ramp_follows_the_torque_limit_and_anti_windup_stops_t
     raw = simulate(build_exudyn(model), 4.0, 0.01)
     t, rate = raw.time, raw.wheel_states["psi_dot"]
     k = int(np.argmax(np.abs(speeds)))
-    ramp_up = (t > 0.3) & (t < 1.3)                       # saturated: |psi_dot| = u_max t / J_a (one step late)
-    expected = np.sign(speeds[k]) * motor.torque_limit / j_a * np.clip(t - 0.01, 0.0, None)
+    # saturated: |psi_dot| = u_max (t - delay) / J_a; the sample at t = 0 asks for ~0 (the smooth ramp
+    # starts at rest), held one drive period, then full torque one step later (linear over that step)
+    delay = DEFAULT_DRIVE_PERIOD + 0.005
+    ramp_up = (t > 0.3) & (t < 1.3)
+    expected = np.sign(speeds[k]) * motor.torque_limit / j_a * np.clip(t - delay, 0.0, None)
     np.testing.assert_allclose(rate[ramp_up, k], expected[ramp_up], atol=1e-2 * s_max)
     overshoot = np.max((rate[:, k] - speeds[k]) * np.sign(speeds[k])) / abs(speeds[k])
     telemetry = motor_telemetry(mw, raw)["fields"]
     assert telemetry["wheel_saturated"][ramp_up, k].all()
     assert np.all(np.abs(telemetry["wheel_motor_torque"]) <= motor.torque_limit * (1 + 1e-12))
     if anti_windup:
-        assert overshoot < 0.03
+        assert overshoot < 0.05
     else:
         assert overshoot > 0.1
 

@@ -132,7 +132,7 @@ def test_rated_speed_rotors_stable_with_10_ms_steps_over_60_s(prepared, coupling
     assert not raw.step_size_reduced
     # measured 6.5 Newton iterations per step (modified Newton; the gyrostat takes 2): see the report
     assert raw.newton_iterations / raw.n_steps < 8.0
-    # the sampled drive (20 ms) ends the ramp's feed-forward a sample late: 1.2e-5 of the speed at
+    # the sampled drive (50 ms) ends the ramp's feed-forward a sample late: 1.2e-5 of the speed at
     # t = 10 s, settled below 1e-5 within 0.8 s (5 / loop bandwidth = 1 s)
     held = raw.time >= (10.0 if coupling == "implicit" else 11.0)
     np.testing.assert_allclose(raw.wheel_states["psi_dot"][held],
@@ -146,7 +146,7 @@ def test_rated_speed_rotors_stable_with_10_ms_steps_over_60_s(prepared, coupling
 def test_failed_wheel_spins_down_as_its_friction_law_says(prepared, friction, coupling):
     """Motor off at t_f: J_a dpsi_dot/dt = -f(psi_dot) up to the housing's reaction rate (~J_a / I of
     the spacecraft about the wheel axis, 0.5 %): viscous exponential, Coulomb linear (closed forms).
-    Both motor couplings (spin coordinates; rotors as momenta with the 20 ms sampled drive)."""
+    Both motor couplings (spin coordinates; rotors as momenta with the 50 ms sampled drive)."""
     wheels = prepared.wheels
     j_a = wheels.properties.rotor_axial_inertia
     k = int(np.argmax(np.abs(wheels.momenta)))
