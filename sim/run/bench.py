@@ -152,14 +152,14 @@ def bench_wheels(scenario=None) -> BenchTable:
     runs = [("no gyricity (bare FFRF body)", continuous, {"gyricity": None, "initial_eta": eta0,
                                                           "initial_eta_dot": eta_dot0}, 0),
             ("continuous gyricity", continuous, {}, 0)]
-    for model in ("gyrostat", "rotor", "motor-every-step", "motor", "motor-50ms", "motor-implicit"):
+    for model in ("gyrostat", "rotor", "motor-every-step", "motor-20ms", "motor", "motor-implicit"):
         # 'motor': rotors with spin coordinates, motors holding h_i / J_a (sim.mbs.motor_wheels); the
         # speed limit above the realistic wheels' 6000 rpm rating so that nothing saturates
         extra = {"wheels.speed_limit": 700.0, "wheels.torque_limit": 10.0} if model.startswith("motor") else {}
         if model == "motor-implicit":
             extra["wheels.motor_coupling"] = "implicit"
-        if model in ("motor-every-step", "motor-50ms"):   # the drive sampled every step / at 20 Hz (default: 50 Hz)
-            extra["wheels.sample_time"] = base.solver.step if model == "motor-every-step" else 0.05
+        if model in ("motor-every-step", "motor-20ms"):   # the drive sampled every step / at 50 Hz (default: 20 Hz)
+            extra["wheels.sample_time"] = base.solver.step if model == "motor-every-step" else 0.02
         with warnings.catch_warnings():  # the realistic wheels' footprints overhang edge and hole (named warning)
             warnings.simplefilter("ignore", RuntimeWarning)
             prep = prepare_spinup(with_overrides(base, {"wheels.layout": "8x16", "wheels.model": model.split("-")[0],
@@ -183,11 +183,11 @@ def bench_wheels(scenario=None) -> BenchTable:
                   f"{1e9 * (walls[label] - reference) / n:.3g} ns" for label, _, _, n in runs if n)
     motor_ratio = walls["128 wheels, 'motor'"] / reference
     implicit_ratio = walls["128 wheels, 'motor-implicit'"] / reference
-    every, label_50ms = "128 wheels, 'motor-every-step'", "128 wheels, 'motor-50ms'"
-    notes += (f"128 motor wheels ('motor', drive sampled every 20 ms, the default) versus continuous gyricity, "
+    every, label_20ms = "128 wheels, 'motor-every-step'", "128 wheels, 'motor-20ms'"
+    notes += (f"128 motor wheels ('motor', drive sampled every 50 ms, the default) versus continuous gyricity, "
               f"same run: {motor_ratio:.3g}x per step (issue 11 target <= 3x); drive sampled every step "
-              f"(wheels.sample_time = solver.step): {walls[every] / reference:.3g}x; every 50 ms: "
-              f"{walls[label_50ms] / reference:.3g}x; with a spin coordinate per rotor "
+              f"(wheels.sample_time = solver.step): {walls[every] / reference:.3g}x; every 20 ms: "
+              f"{walls[label_20ms] / reference:.3g}x; with a spin coordinate per rotor "
               f"('motor-implicit', wheels.motor_coupling = 'implicit'): {implicit_ratio:.3g}x "
               "(best of 1 for 'motor-implicit', of 3 for the others)",)
     return BenchTable("Spin-up with 128 discrete wheels, paper case, 60 s simulated (solver time, best of 3)",
