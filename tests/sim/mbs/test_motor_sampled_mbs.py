@@ -10,7 +10,7 @@ Drives at the default 50 ms sample period unless stated.
 * A drive sampled every step against the implicit model (a spin coordinate per rotor,
   sim.mbs.motor_wheels: independent equations, mass coupling instead of momenta): the same
   exchange converges to the same trajectory at order 1 in the step (the one-step delay).
-* Motors holding speed reproduce the gyrostat (C++ operator) in a spin-up.
+* (Motors holding speed vs the gyrostat: tests/sim/mbs/test_motor_wheels_mbs.py, both couplings.)
 * (The failed-wheel spin-down closed forms: tests/sim/mbs/test_motor_wheels_mbs.py, both couplings.)
 * A saturated speed ramp follows the torque limit; anti-windup stops the overshoot after it.
 """
@@ -105,22 +105,6 @@ def test_sampled_converges_to_the_implicit_spin_coordinate_model(prepared):
                                 np.abs(sampled.eta - implicit.eta).max() / np.abs(implicit.eta).max()])
     assert np.all(diffs[0.005] < [1e-2, 1e-4, 1e-2])
     assert np.all(diffs[0.005] / diffs[0.0025] > 1.6)        # order ~1
-
-
-def test_motors_holding_speed_reproduce_the_gyrostat(prepared):
-    wheels = prepared.wheels
-    j_a = wheels.properties.rotor_axial_inertia
-    mw = _motor_wheels(wheels, FAST_MOTOR, SpeedRamp.from_momenta(wheels.momenta, j_a))
-    runs = {}
-    for name, w in (("gyrostat", wheels), ("motor", mw)):
-        runs[name] = simulate(build_exudyn(prepared.spacecraft(wheels=w, quadratic_frame_torque=True)), 4.0, 0.01)
-    g, m = runs["gyrostat"], runs["motor"]
-    assert np.abs(g.eta).max() > 1e-3  # the wheels bend the plate
-    np.testing.assert_allclose(m.omega_B, g.omega_B, atol=1e-6 * np.abs(g.omega_B).max())
-    np.testing.assert_allclose(m.eta, g.eta, atol=1e-4 * np.abs(g.eta).max())
-    speeds = wheels.momenta / j_a
-    np.testing.assert_allclose(m.wheel_states["psi_dot"], np.broadcast_to(speeds, m.wheel_states["psi_dot"].shape),
-                               atol=1e-5 * np.abs(speeds).max())
 
 
 @pytest.mark.parametrize("anti_windup", [True, False])

@@ -1,7 +1,7 @@
 """Motor wheels as Exudyn items with a spin coordinate (sim.mbs.motor_wheels): physics checks.
 
 * Motors holding speed reproduce the gyrostat model (independent implementation: C++ operator
-  matrices) in a spin-up.
+  matrices) in a spin-up, both motor couplings.
 * The 'iterate' treatment (default) of the rotors' mass coupling equals Exudyn's mass-matrix
   user function.
 * Torque-free with motors exchanging momentum between wheels and plate (wobbling frame, bending
@@ -65,10 +65,12 @@ def exchange(prepared):
     return {step: _exchange_run(prepared, step) for step in (0.01, 0.005)}
 
 
-def test_motors_holding_speed_reproduce_the_gyrostat(prepared):
+@pytest.mark.parametrize("coupling", ["implicit", "sampled"])   # sampled, 50 ms drive: 7.5e-9, 2.3e-7, 2.4e-9
+def test_motors_holding_speed_reproduce_the_gyrostat(prepared, coupling):
     wheels = prepared.wheels
     j_a = wheels.properties.rotor_axial_inertia
-    mw = with_motor_law(wheels, FAST_MOTOR, SpeedRamp.from_momenta(wheels.momenta, j_a))
+    mw = dataclasses.replace(with_motor_law(wheels, FAST_MOTOR, SpeedRamp.from_momenta(wheels.momenta, j_a)),
+                             motor_coupling=coupling)
     runs = {}
     for name, w in (("gyrostat", wheels), ("motor", mw)):
         craft = build_exudyn(prepared.spacecraft(wheels=w, quadratic_frame_torque=True))
