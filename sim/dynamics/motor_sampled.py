@@ -65,7 +65,8 @@ def _scatter(columns: np.ndarray):
     return rows, cols, columns[rows, cols]
 
 
-__all__ = ["MOTOR_COUPLINGS", "DEFAULT_DRIVE_PERIOD", "with_drive_period", "SampledRotorOperators", "SampledMotorLoop", "sample_steps", "sampled_operators",
+__all__ = ["MOTOR_COUPLINGS", "DEFAULT_DRIVE_PERIOD", "with_drive_period", "SampledRotorOperators",
+           "SampledMotorLoop", "sample_steps", "sampled_operators",
            "sampled_energy_and_momentum", "sampled_energy_flows"]
 
 #: wheels.motor_coupling: 'sampled' (this module, fast) or 'implicit' (spin coordinates, sim.dynamics.rotor_coupling)
@@ -162,11 +163,6 @@ class SampledRotorOperators:
     @property
     def axial_inertia(self) -> float:
         return self.coupling.axial_inertia
-
-    def _split(self, sums):
-        n_m = self.n_modes
-        c1, c2, c3 = 3, 3 + 3 * n_m, 3 + 3 * n_m + n_m * n_m
-        return (sums[:c1], sums[c1:c2].reshape(n_m, 3), sums[c2:c3].reshape(n_m, n_m), sums[c3:])
 
     def step_matrices(self, momenta, torques, eta):
         """Damping D, stiffness K and force f0 over [frame (6), modes] for one step (module docstring).

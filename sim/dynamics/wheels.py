@@ -340,8 +340,10 @@ class WheelSet:
     def __post_init__(self) -> None:
         if self.sample_time is not None and not (self.sample_time > 0.0 and np.isfinite(self.sample_time)):
             raise ValueError(f"sample_time = {self.sample_time!r} s is invalid: valid is a finite value > 0")
-        if self.motor_coupling not in ("implicit", "sampled"):
-            raise ValueError(f"motor_coupling = {self.motor_coupling!r} is invalid: valid are implicit, sampled")
+        from gyroshape.sim.dynamics.motor_sampled import MOTOR_COUPLINGS
+
+        if self.motor_coupling not in MOTOR_COUPLINGS:
+            raise ValueError(f"motor_coupling = {self.motor_coupling!r} is invalid: valid are {', '.join(MOTOR_COUPLINGS)}")
         if self.model not in WHEEL_MODELS:
             raise ValueError(f"wheel model = {self.model!r} is invalid: valid are {', '.join(WHEEL_MODELS)}")
         if self.torque_path not in TORQUE_PATHS:
