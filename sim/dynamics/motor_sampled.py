@@ -22,31 +22,40 @@ D(p), a stiffness K(tau) and a constant force f0(tau) over [frame (6), modes] (`
 constant C++ matrices within a step. The relative spin (the speed output) follows from the state:
 psi_dot_i = p_i / J_a - g_i (`relative_speeds`).
 
-Sampling (the deviation, stated): the motor law tau_i = u_i - f_i - b_i (speed loop, limits,
-friction, faults) is evaluated at the drive's sample times (every ``sample_steps`` integrator
-steps: ``wheels.sample_time``, default `DEFAULT_DRIVE_PERIOD` = 50 ms, a 20 Hz digital drive),
-from the converged state at t_k, and acts from t_{k+1} on (one integrator step of computation
-delay), linear over that step (first-order hold) and constant until the next sample. The drive
-period is a physical parameter: as the integrator step shrinks the run converges to the
-sampled-data system, not to the continuous motor law (`sim.dynamics.rotor_coupling`, the
-'implicit' coupling, is that limit; the difference is first order in the sample time). Generalized-alpha at spectral radius 1 integrates forces by the trapezoidal
-rule, so the rotors' momenta are advanced by the same rule,
+Sampling (the deviation, stated): the motor torque u_i (speed loop, limits, faults) is that of
+a digital drive. It is evaluated at the drive's sample times (every ``sample_steps`` integrator
+steps: ``wheels.sample_time``, default `DEFAULT_DRIVE_PERIOD` = 50 ms, a 20 Hz drive), from the
+converged state at t_k, acts from t_{k+1} on (one integrator step of computation delay), linear
+over that step (first-order hold), and is held until the next sample. The bearing friction and
+the seizure brake (f_i + b_i, `MotorWheelLaw.drag`) are physics, not the drive: they act at every
+integrator step, from the previous step's relative spin. The drive period is a physical
+parameter: as the integrator step shrinks, a run converges to the sampled-data system, not to the
+continuous motor law (the 'implicit' coupling, sim.dynamics.rotor_coupling, is that limit; the
+difference is first order in the sample time). A held torque could carry a wheel past omega_max
+before the next sample, so the law caps the outward torque at J_a (omega_max - |psi_dot|) /
+(period + step) (`MotorWheelLaw.drive_period`, set by `with_drive_period`).
+
+Generalized-alpha at spectral radius 1 integrates forces by the trapezoidal rule, so the rotors'
+momenta are advanced by the same rule,
 
     p_{k+1} = p_k + (h / 2) (tau(t_k) + tau(t_{k+1})),
 
 and the impulse the structure receives equals the rotors' change in every step: the total
-angular momentum balance closes to the solver's tolerance. Friction is sampled likewise: keep
-the step well below the friction and brake time constants (J_a / c_v, seize_time) and the loop's
-1 / bandwidth (stable for T * bandwidth << 1; default 5 rad/s at 50 ms: 0.25), and, for a wheel
-crossing zero speed under Coulomb friction, T c_c / (J_a w_s) < 2 (w_s the tanh speed scale).
+angular momentum balance closes to the solver's tolerance. Stability of the explicit parts: the
+loop needs T * bandwidth << 1 (default 5 rad/s at 50 ms: 0.25); the drag needs h much below
+J_a / c_v and seize_time, and for a wheel crossing zero speed under Coulomb friction
+h c_c / (J_a w_s) < 2 (w_s the tanh speed scale). Between samples (no drag) the torque is
+constant, so D is linear in time and a step costs one matrix update.
 
 Second-order term: the frame torque H_w x omega uses the modal coordinates of the step's end,
 predicted as eta_k + h eta_dot_k (it is workless for any H_w; the prediction affects only the
 momentum balance, at second order in h).
 
 Energy (`sampled_energy_and_momentum`): the structure (housings without the rotors' axial inertia)
-plus sum p_i^2 / (2 J_a); its change is the motor work minus the friction dissipation,
-integral of sum tau_i psi_dot_i dt (trapezoidal rule on the samples, `sampled_energy_flows`).
+plus sum p_i^2 / (2 J_a); its change is the motor work minus the friction dissipation, the
+integral of sum tau_i psi_dot_i dt (`sampled_energy_flows`: Simpson on the rotor part, the
+integrator's own increments on the housing part). Its residual is the trapezoidal rule's work of
+the time-varying gyroscopic matrix, h/4 v_k+1 . (D_k - D_k+1) v_k per step (tested).
 """
 from __future__ import annotations
 
@@ -58,6 +67,7 @@ import numpy as np
 from gyroshape.models.arrays import readonly as _ro
 from gyroshape.sim.dynamics.ffrf import skew
 from gyroshape.sim.dynamics.rotor_coupling import RotorCoupling, rotor_coupling
+
 
 def _scatter(columns: np.ndarray):
     """(rows, cols, values) of the non-zero entries of a linear map given by its columns (flat output)."""
