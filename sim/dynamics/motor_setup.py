@@ -46,7 +46,4 @@ def motor_wheels_from_section(wheels, section):
         command = SpeedRamp(final_speeds=speeds, ramp_time=section.ramp_time, start_time=section.ramp_start)
     faults = tuple(WheelFault(wheel=w, time=t, kind=k) for w, t, k in section.faults)
     wheels = with_motor_law(wheels, motor_params_from_section(section), command, faults)
-    if section.sample_time is not None and section.motor_coupling != "sampled":
-        raise ValueError(f"wheels.sample_time = {section.sample_time!r} s is given with wheels.motor_coupling = "
-                         f"{section.motor_coupling!r}: it needs motor_coupling = 'sampled'")
     return replace(wheels, motor_coupling=section.motor_coupling, sample_time=section.sample_time)

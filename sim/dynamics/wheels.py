@@ -127,6 +127,7 @@ import scipy.sparse as sp
 
 from gyroshape.gyricity.wheels import WheelLayout, layout_from_field
 from gyroshape.sim.dynamics.ffrf import ModalGyricity, skew
+from gyroshape.sim.dynamics.motor_sampled import MOTOR_COUPLINGS
 from gyroshape.models.arrays import readonly as _ro
 
 __all__ = ["wheel_energy_and_momentum", "rotor_energy_and_momentum", "rotor_relative_spins", "WHEEL_MODELS",
@@ -340,8 +341,6 @@ class WheelSet:
     def __post_init__(self) -> None:
         if self.sample_time is not None and not (self.sample_time > 0.0 and np.isfinite(self.sample_time)):
             raise ValueError(f"sample_time = {self.sample_time!r} s is invalid: valid is a finite value > 0")
-        from gyroshape.sim.dynamics.motor_sampled import MOTOR_COUPLINGS
-
         if self.motor_coupling not in MOTOR_COUPLINGS:
             raise ValueError(f"motor_coupling = {self.motor_coupling!r} is invalid: valid are {', '.join(MOTOR_COUPLINGS)}")
         if self.model not in WHEEL_MODELS:
